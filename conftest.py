@@ -1,5 +1,7 @@
-"""Test-session settings shared by the unit tests and nbval: quiet progress
-bars in the notebook kernels (they inherit this environment)."""
+"""Test-session settings shared by the unit tests and nbval (the notebook kernels inherit
+this environment): quiet progress bars, and static panels (bvi_lib.panels), so that no
+widget is created while nbval executes the notebooks."""
 import os
 
 os.environ.setdefault("BVI_QUIET", "1")
+os.environ["BVI_PANELS"] = "static"

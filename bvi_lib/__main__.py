@@ -10,13 +10,17 @@ def main(argv=None) -> int:
     sub = parser.add_subparsers(dest="command", required=True)
     rep = sub.add_parser("reproduce", help="execute every notebook and write output/report.{json,md}")
     rep.add_argument("--only", nargs="*", help="run only notebooks whose name contains one of these")
-    rep.add_argument("--output", help="output folder (default: output/)")
+    rep.add_argument("--output", help="output folder for notebooks, report, figures and caches (default: output/)")
+    rep.add_argument("--cell-timeout", type=float, default=None,
+                     help="per-cell execution timeout in s, 0 for none (default: $BVI_CELL_TIMEOUT or 900)")
+    rep.add_argument("--in-place", action="store_true",
+                     help="also write each executed notebook back over its source (refresh stored outputs)")
     sub.add_parser("bench", help="print timing figures of the core computations")
     args = parser.parse_args(argv)
     if args.command == "reproduce":
         from .reproduce import reproduce
 
-        return reproduce(out_dir=args.output, only=args.only)
+        return reproduce(out_dir=args.output, only=args.only, timeout=args.cell_timeout, in_place=args.in_place)
     from .bench import main as bench
 
     return bench()

@@ -2,10 +2,24 @@
 papermill and gather the thesis comparisons into a report.
 
 Each notebook runs with kernel ``python3`` and cwd ``notebooks/``; its
-executed copy goes to ``output/notebooks/``.  Every :func:`bvi_lib.compare`
-call inside a notebook appends to ``output/report_items/<notebook>.jsonl``
+executed copy goes to ``<output>/notebooks/``.  Every :func:`bvi_lib.compare`
+call inside a notebook appends to ``<output>/report_items/<notebook>.jsonl``
 (through the ``BVI_REPORT_FILE`` environment variable), and the items of
-all notebooks are written to ``output/report.json`` and ``output/report.md``.
+all notebooks are written to ``<output>/report.json`` and ``report.md``.
+When ``--output`` is given, the notebooks' ``figure_dir`` and ``cache_dir``
+parameters (where a notebook declares them) are pointed inside it too.
+
+Never hangs
+-----------
+- The kernels run with ``BVI_PANELS=static`` (:mod:`bvi_lib.panels`): the
+  live panels show a static figure and create no widget, so the nbclient
+  Output-widget stall cannot occur.
+- Every cell has an execution timeout (default 15 min; ``--cell-timeout``
+  or ``BVI_CELL_TIMEOUT``, seconds; 0 disables).  A cell that exceeds it
+  fails the notebook with a message naming the cell; a kernel that dies is
+  reported as a dead kernel (with the cell it was executing), a kernel that
+  does not start within ``BVI_KERNEL_START_TIMEOUT`` (default 120 s) as such.
+- Executed notebooks are stored without widget state (:func:`strip_widgets`).
 """
 from __future__ import annotations
 
@@ -13,35 +27,160 @@ import json
 import os
 import sys
 import time
+from contextlib import contextmanager
 from pathlib import Path
 
+from .panels import PANELS_ENV
 from .report import REPORT_ENV, write_report
 
 ROOT = Path(__file__).resolve().parent.parent
 
+#: Default per-cell execution timeout (s).
+CELL_TIMEOUT = 900.0
+TIMEOUT_ENV = "BVI_CELL_TIMEOUT"
+START_TIMEOUT_ENV = "BVI_KERNEL_START_TIMEOUT"
 
-def _describe_failure(exc) -> str:
+_WIDGET_MIME = ("application/vnd.jupyter.widget-view+json", "application/vnd.jupyter.widget-state+json")
+
+
+def strip_widgets(nb):
+    """Remove widget state and widget-view outputs from a notebook (in place; returned).
+
+    A stored notebook with widget views shows "Error displaying widget:
+    model not found" when reopened; the text/plain (or image) fallback of
+    each such output is kept.
+    """
+    nb.metadata.pop("widgets", None)
+    for cell in nb.cells:
+        if cell.get("cell_type") != "code":
+            continue
+        kept = []
+        for out in cell.get("outputs", []):
+            data = out.get("data")
+            if data is not None:
+                for mime in _WIDGET_MIME:
+                    data.pop(mime, None)
+                if not data:
+                    continue
+            kept.append(out)
+        cell["outputs"] = kept
+    return nb
+
+
+def cell_timeout(value=None) -> float | None:
+    """The per-cell timeout in s (None: no timeout) from `value`, the environment or the default."""
+    if value is None:
+        value = os.environ.get(TIMEOUT_ENV, CELL_TIMEOUT)
+    try:
+        t = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"cell timeout ({TIMEOUT_ENV} or --cell-timeout) must be a number of seconds "
+                         f">= 0 (0: none), got {value!r}") from None
+    if not (t >= 0) or t == float("inf"):
+        raise ValueError(f"cell timeout must be a finite number of seconds >= 0 (0: none), got {value!r}")
+    return t or None
+
+
+def _running_cell(out_nb: Path) -> str:
+    """'cell [i]: first line' of the cell papermill was executing (from its saved copy)."""
+    import nbformat
+
+    try:
+        nb = nbformat.read(str(out_nb), as_version=4)
+    except Exception:                                  # noqa: BLE001 - best effort for the message
+        return "an unknown cell"
+    last = None
+    for i, cell in enumerate(nb.cells):
+        pm_meta = cell.get("metadata", {}).get("papermill", {})
+        if cell.get("cell_type") == "code" and pm_meta.get("start_time"):
+            last = (i, cell)
+    if last is None:
+        return "the first cell"
+    i, cell = last
+    first = next((ln for ln in cell.source.splitlines() if ln.strip()), "")
+    return f"cell {i + 1} ({first.strip()[:60]!r})"
+
+
+def _describe_failure(exc, out_nb: Path, timeout) -> str:
+    from nbclient.exceptions import CellTimeoutError, DeadKernelError
+
+    if isinstance(exc, CellTimeoutError):
+        return f"{_running_cell(out_nb)} exceeded the per-cell timeout of {timeout:g} s " \
+               f"(raise it with --cell-timeout or {TIMEOUT_ENV})"
+    if isinstance(exc, DeadKernelError):
+        return f"the kernel died while executing {_running_cell(out_nb)} (out of memory or a crash)"
+    if isinstance(exc, RuntimeError) and "Kernel didn't respond" in str(exc):
+        return f"the kernel did not start: {exc}"
     cell = getattr(exc, "exec_count", None)
     ename = getattr(exc, "ename", type(exc).__name__)
     evalue = getattr(exc, "evalue", str(exc))
-    where = f"cell [{cell}]" if cell is not None else "a cell"
+    where = f"cell [{cell}]" if cell is not None else _running_cell(out_nb)
     return f"{where}: {ename}: {evalue}"
 
 
-def reproduce(notebook_dir=None, out_dir=None, only=None, parameters=None) -> int:
+@contextmanager
+def _environment(**values):
+    old = {k: os.environ.get(k) for k in values}
+    os.environ.update({k: str(v) for k, v in values.items()})
+    try:
+        yield
+    finally:
+        for k, v in old.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+
+
+def _output_parameters(nb: Path, out: Path) -> dict:
+    """``figure_dir``/``cache_dir`` inside `out` for the notebook parameters that exist."""
+    import papermill as pm
+
+    declared = pm.inspect_notebook(str(nb))
+    wanted = {"figure_dir": out / "figures", "cache_dir": out / "cache"}
+    return {k: str(v) for k, v in wanted.items() if k in declared}
+
+
+def run_notebook(nb: Path, out_nb: Path, parameters: dict, timeout) -> str | None:
+    """Execute one notebook; None if it ran, else the failure message."""
+    import nbformat
+    import papermill as pm
+
+    start = float(os.environ.get(START_TIMEOUT_ENV, 120))
+    try:
+        pm.execute_notebook(str(nb), str(out_nb), kernel_name="python3", cwd=str(nb.parent),
+                            parameters=parameters, progress_bar=False, log_output=False,
+                            execution_timeout=timeout, start_timeout=start)
+    except Exception as exc:  # PapermillExecutionError, CellTimeoutError, DeadKernelError, ...
+        return _describe_failure(exc, out_nb, timeout)
+    finally:
+        if out_nb.exists():
+            nbformat.write(strip_widgets(nbformat.read(str(out_nb), as_version=4)), str(out_nb))
+    return None
+
+
+def reproduce(notebook_dir=None, out_dir=None, only=None, parameters=None, timeout=None,
+              in_place: bool = False) -> int:
     """Run the notebooks; return the process exit code (0 = all ran).
 
     Parameters
     ----------
     notebook_dir, out_dir : path-like, optional
-        Defaults ``notebooks/`` and ``output/`` of the repository.
+        Defaults ``notebooks/`` and ``output/`` of the repository.  An
+        explicit `out_dir` also receives the figures and caches.
     only : list of str, optional
         Run only notebooks whose file name contains one of these strings.
     parameters : dict, optional
         Papermill parameters passed to every notebook.
+    timeout : float, optional
+        Per-cell timeout in s (0: none); default ``BVI_CELL_TIMEOUT`` or 900.
+    in_place : bool
+        Also copy each executed notebook back over its source (maintainers:
+        refresh the stored outputs that nbval compares).
     """
-    import papermill as pm
+    import shutil
 
+    timeout = cell_timeout(timeout)
     nb_dir = Path(notebook_dir or ROOT / "notebooks").resolve()
     out = Path(out_dir or ROOT / "output").resolve()
     (out / "notebooks").mkdir(parents=True, exist_ok=True)
@@ -57,23 +196,22 @@ def reproduce(notebook_dir=None, out_dir=None, only=None, parameters=None) -> in
     for i, nb in enumerate(notebooks, 1):
         items_file = items_dir / f"{nb.stem}.jsonl"
         items_file.unlink(missing_ok=True)
-        os.environ[REPORT_ENV] = str(items_file)
-        os.environ.setdefault("BVI_QUIET", "1")
+        redirect = out_dir is not None and not in_place      # stored notebooks keep their relative paths
+        params = dict(_output_parameters(nb, out) if redirect else {}, **(parameters or {}))
         t0 = time.perf_counter()
         print(f"[{i}/{len(notebooks)}] {nb.name}: running", flush=True)
-        try:
-            pm.execute_notebook(str(nb), str(out / "notebooks" / nb.name), kernel_name="python3",
-                                cwd=str(nb_dir), parameters=parameters or {},
-                                progress_bar=False, log_output=False)
-        except Exception as exc:  # papermill raises PapermillExecutionError
-            msg = _describe_failure(exc)
+        out_nb = out / "notebooks" / nb.name
+        with _environment(**{REPORT_ENV: items_file, PANELS_ENV: "static",
+                             "BVI_QUIET": os.environ.get("BVI_QUIET", "1")}):
+            msg = run_notebook(nb, out_nb, params, timeout)
+        if msg:
             print(f"[{i}/{len(notebooks)}] {nb.name}: FAILED after {time.perf_counter() - t0:.1f} s", flush=True)
             print(f"    {nb.name}, {msg}", file=sys.stderr)
             failures.append(f"{nb.name}, {msg}")
         else:
             print(f"[{i}/{len(notebooks)}] {nb.name}: ok ({time.perf_counter() - t0:.1f} s)", flush=True)
-        finally:
-            os.environ.pop(REPORT_ENV, None)
+            if in_place:
+                shutil.copyfile(out_nb, nb)
     items = []
     for f in sorted(items_dir.glob("*.jsonl")):
         items += [json.loads(line) for line in f.read_text(encoding="utf-8").splitlines() if line]

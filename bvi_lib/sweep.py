@@ -1,9 +1,10 @@
 """Parameter sweeps: call a function over the Cartesian product of a grid.
 
-A progress bar (tqdm) is shown in interactive use; it is suppressed when
-the environment variable ``BVI_QUIET`` is set (``python3 -m bvi_lib
-reproduce`` and the test session set it), so papermill and nbval runs stay
-quiet.
+A text progress bar (tqdm, on stderr) is shown in interactive use; it is
+suppressed when the environment variable ``BVI_QUIET`` is set (``python3 -m
+bvi_lib reproduce`` and the test session set it), so papermill and nbval
+runs stay quiet.  It is never a widget: a widget progress bar would leave
+widget views in a saved notebook ("model not found" when reopened).
 """
 from __future__ import annotations
 
@@ -37,9 +38,11 @@ def sweep(func, grid: dict, progress: bool | None = None, desc: str = "") -> lis
     show = (not _quiet()) if progress is None else progress
     it = combos
     if show:
-        from tqdm.auto import tqdm
+        import sys
 
-        it = tqdm(combos, desc=desc or "sweep", leave=False)
+        from tqdm.std import tqdm
+
+        it = tqdm(combos, desc=desc or "sweep", leave=False, file=sys.stderr)
     out = []
     for values in it:
         params = dict(zip(names, values))

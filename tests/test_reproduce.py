@@ -3,6 +3,7 @@ collected, a failing notebook gives a non-zero exit naming notebook and cell."""
 import json
 
 import nbformat
+import pytest
 
 from bvi_lib.reproduce import reproduce
 
@@ -27,3 +28,75 @@ def test_reproduce_collects_items_and_reports_failure(tmp_path, capsys):
     assert len(items) == 1 and items[0]["within"]
     assert (out / "notebooks" / "01-ok.ipynb").exists()
     assert "Table 2.2" in (out / "report.md").read_text()
+
+
+def test_stalled_cell_fails_with_the_cell_named(tmp_path, capsys):
+    """A cell that runs past the per-cell timeout fails the run (never a hang) and is named."""
+    nb_dir, out = tmp_path / "nb", tmp_path / "out"
+    nb_dir.mkdir()
+    _write(nb_dir / "01-stall.ipynb", ["x = 1", "import time; time.sleep(60)", "y = 2"])
+    code = reproduce(notebook_dir=nb_dir, out_dir=out, timeout=3)
+    assert code == 1
+    err = capsys.readouterr().err
+    assert "01-stall.ipynb" in err and "cell 2" in err and "time.sleep(60)" in err and "timeout of 3 s" in err
+
+
+def test_dead_kernel_is_reported_as_such(tmp_path, capsys):
+    """A kernel that dies is reported as a dead kernel, with the cell it was executing."""
+    nb_dir, out = tmp_path / "nb", tmp_path / "out"
+    nb_dir.mkdir()
+    _write(nb_dir / "01-die.ipynb", ["x = 1", "import os; os._exit(3)"])
+    code = reproduce(notebook_dir=nb_dir, out_dir=out, timeout=60)
+    assert code == 1
+    err = capsys.readouterr().err
+    assert "kernel died" in err and "cell 2" in err and "os._exit" in err
+
+
+def test_panel_error_fails_the_run_and_no_widget_state_is_stored(tmp_path, capsys):
+    """A panel whose draw function raises fails the notebook (it is drawn at top level, never
+    only inside a widget callback); a working panel leaves no widget state in the stored copy."""
+    nb_dir, out = tmp_path / "nb", tmp_path / "out"
+    nb_dir.mkdir()
+    ok_panel = ("from bvi_lib.panels import Control, Panel\n"
+                "def draw(fig, a):\n    fig.subplots().plot([0, 1], [0, a])\n"
+                "Panel(draw, [Control.slider('a', 'a', 1.0, 0.0, 2.0, 0.5)]).show()")
+    bad_panel = ("from bvi_lib.panels import Control, Panel\n"
+                 "def draw(fig, a):\n    raise ZeroDivisionError('inside the panel')\n"
+                 "Panel(draw, [Control.slider('a', 'a', 1.0, 0.0, 2.0, 0.5)]).show()")
+    _write(nb_dir / "01-ok.ipynb", [ok_panel])
+    _write(nb_dir / "02-bad.ipynb", ["x = 1", bad_panel])
+    code = reproduce(notebook_dir=nb_dir, out_dir=out, timeout=120)
+    assert code == 1
+    err = capsys.readouterr().err
+    assert "02-bad.ipynb" in err and "ZeroDivisionError" in err and "inside the panel" in err
+    assert "01-ok.ipynb" not in err
+    stored = (out / "notebooks" / "01-ok.ipynb").read_text()
+    assert "application/vnd.jupyter.widget" not in stored and "image/png" in stored
+
+
+def test_output_folder_governs_figures_and_cache(tmp_path):
+    """--output points the notebooks' figure_dir and cache_dir parameters inside it."""
+    nb_dir, out = tmp_path / "nb", tmp_path / "out"
+    nb_dir.mkdir()
+    nb = nbformat.v4.new_notebook()
+    params = nbformat.v4.new_code_cell("figure_dir = '../output/figures'\ncache_dir = '../output/cache'")
+    params.metadata["tags"] = ["parameters"]
+    nb.cells = [params, nbformat.v4.new_code_cell(
+        "from pathlib import Path\nfor d in (figure_dir, cache_dir):\n"
+        "    Path(d).mkdir(parents=True, exist_ok=True); (Path(d) / 'x.txt').write_text('1')")]
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    nbformat.write(nb, str(nb_dir / "01-dirs.ipynb"))
+    assert reproduce(notebook_dir=nb_dir, out_dir=out, timeout=120) == 0
+    assert (out / "figures" / "x.txt").exists() and (out / "cache" / "x.txt").exists()
+    assert not (tmp_path / "output").exists()
+
+
+def test_cell_timeout_is_validated(monkeypatch):
+    from bvi_lib.reproduce import cell_timeout
+
+    assert cell_timeout(0) is None and cell_timeout("12") == 12.0
+    monkeypatch.setenv("BVI_CELL_TIMEOUT", "5")
+    assert cell_timeout() == 5.0
+    for bad in (-1, "soon", float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="timeout"):
+            cell_timeout(bad)

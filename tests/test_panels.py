@@ -1,0 +1,124 @@
+"""Live panels (bvi_lib.panels, bvi_lib.thesis_panels): every chapter panel draws at its
+default and at the extremes of every control; the widget path redraws on a control change,
+shows (and does not raise) a redraw error, and builds no Output widget (the nbclient stall)."""
+import numpy as np
+import pytest
+
+from bvi_lib import thesis_panels
+from bvi_lib.panels import Control, Panel, live_default
+
+CHAPTER_PANELS = {"chapter 2": thesis_panels.chapter2_panel, "chapter 3": thesis_panels.chapter3_panel,
+                  "chapter 4": thesis_panels.chapter4_panel}
+
+
+def _check_figure(fig):
+    axes = fig.get_axes()
+    assert axes, "no axes drawn"
+    for ax in axes:
+        assert ax.get_xlabel() and ax.get_ylabel(), "unlabelled axis"
+        assert "[" in ax.get_xlabel() and "[" in ax.get_ylabel(), "axis label without a unit"
+        lines = ax.get_lines()
+        assert lines, "empty axes"
+        for ln in lines:
+            y = np.asarray(ln.get_ydata(), dtype=float)
+            # NaN marks "off the bridge" (a gap in the curve); inf or all-NaN would be garbage
+            assert y.size and not np.any(np.isinf(y)) and np.any(np.isfinite(y)), "non-finite data drawn"
+
+
+@pytest.mark.parametrize("name", sorted(CHAPTER_PANELS))
+def test_chapter_panel_draws_at_default_and_every_extreme(name):
+    panel = CHAPTER_PANELS[name]()
+    cases = panel.cases()
+    assert len(cases) == 1 + sum(len([v for v in c.extremes() if v != c.default]) for c in panel.controls)
+    for case in cases:
+        _check_figure(panel.figure(**case))
+
+
+def _toy(fail_above=None):
+    def draw(fig, a, kind):
+        if fail_above is not None and a > fail_above:
+            raise RuntimeError(f"a = {a} too large")
+        ax = fig.subplots()
+        ax.plot([0, 1], [0, a], label=kind)
+        ax.set(xlabel="x [m]", ylabel="y [m]")
+    return Panel(draw, [Control.slider("a", "a [m]", 1.0, 0.0, 2.0, 0.5),
+                        Control.choice("kind", "kind", "p", ["p", "q"])], figsize=(3, 2))
+
+
+def test_widget_redraws_on_change_and_has_no_output_widget():
+    import ipywidgets as w
+
+    panel = _toy()
+    box = panel.widget()
+    first = panel._image.value
+    assert bytes(first).startswith(b"\x89PNG")
+    panel._widgets["a"].value = 2.0
+    assert panel._image.value != first and panel.error == ""
+    assert panel.values == {"a": 2.0, "kind": "p"}
+
+    def walk(widget):
+        yield widget
+        for child in getattr(widget, "children", ()):
+            yield from walk(child)
+    assert not any(isinstance(x, w.Output) for x in walk(box))
+
+
+def test_redraw_error_is_shown_not_raised_and_panel_recovers(capsys):
+    panel = _toy(fail_above=1.5)
+    panel.widget()
+    good = panel._image.value
+    panel._widgets["a"].value = 2.0                    # raises inside draw
+    assert "too large" in panel.error and "redraw failed" in panel._status.value
+    assert panel._image.value == good                  # the last good figure stays
+    assert "too large" in capsys.readouterr().err      # and it is logged
+    panel._widgets["a"].value = 0.5
+    assert panel.error == "" and panel._status.value == ""
+
+
+def test_build_time_error_raises():
+    """The default state is drawn at top level: an error there fails the notebook cell."""
+    panel = _toy(fail_above=0.0)
+    with pytest.raises(RuntimeError, match="too large"):
+        panel.widget()
+    with pytest.raises(RuntimeError, match="too large"):
+        panel.show(live=False)
+
+
+def test_chapter3_panel_live_moves_every_control():
+    """The widget callback path of a chapter panel at every control extreme."""
+    panel = thesis_panels.chapter3_panel()
+    panel.widget()
+    for c in panel.controls:
+        for v in c.extremes():
+            before = panel._image.value
+            panel._widgets[c.name].value = v
+            assert panel.error == "", panel.error
+            if v != c.default:
+                assert panel._image.value != before or c.name == "seed"   # seed: smooth road by default
+        panel._widgets[c.name].value = c.default
+
+
+def test_unknown_control_and_bad_specs():
+    panel = _toy()
+    with pytest.raises(TypeError, match="unknown panel control"):
+        panel.figure(b=1)
+    with pytest.raises(ValueError, match="default"):
+        Control.slider("a", "a", 5.0, 0.0, 2.0, 0.5)
+    with pytest.raises(ValueError, match="lo < hi"):
+        Control.slider("a", "a", 1.0, 2.0, 0.0, 0.5)
+    with pytest.raises(ValueError, match="not in"):
+        Control.choice("k", "k", "z", ["p", "q"])
+    with pytest.raises(ValueError, match="lo > 0"):
+        Control.log("m", "m", 1.0, 0.0, 10.0)
+    with pytest.raises(ValueError, match="unique"):
+        Panel(lambda fig, a: None, [Control.slider("a", "a", 1.0, 0.0, 2.0, 0.5)] * 2)
+
+
+def test_live_default_follows_environment(monkeypatch):
+    monkeypatch.setenv("BVI_PANELS", "static")
+    assert not live_default()
+    monkeypatch.setenv("BVI_PANELS", "live")
+    assert live_default()
+    monkeypatch.setenv("BVI_PANELS", "sometimes")
+    with pytest.raises(ValueError, match="BVI_PANELS"):
+        live_default()
