@@ -1,7 +1,15 @@
-"""Sweep helper and disk cache."""
+"""Sweep helper and disk cache (bvi_lib.cache): reuse, invalidation by parameters and by
+code, exact keys, atomic writes and healing from unreadable files."""
+import subprocess
+import sys
+import textwrap
+import warnings
+
 import numpy as np
+import pytest
 
 import bvi_lib as bvi
+from bvi_lib import cache
 
 
 def test_sweep_is_the_cartesian_product_in_order():
@@ -10,19 +18,110 @@ def test_sweep_is_the_cartesian_product_in_order():
                                                             (2, 3, 23), (2, 4, 24), (2, 5, 25)]
 
 
-def test_cache_reuses_and_recomputes(tmp_path):
-    calls = []
+class Counter:
+    def __init__(self):
+        self.calls = 0
 
-    def compute():
-        calls.append(1)
-        return {"x": np.arange(3) * len(calls)}
+    def __call__(self):
+        self.calls += 1
+        return {"x": np.arange(3) * self.calls}
 
-    p = tmp_path / "c.npz"
+
+def test_cache_reuses_and_recomputes_on_other_parameters(tmp_path):
+    compute, p = Counter(), tmp_path / "c.npz"
     a = bvi.cached(p, {"n": 3}, compute)
     b = bvi.cached(p, {"n": 3}, compute)
-    assert len(calls) == 1 and np.array_equal(a["x"], b["x"])
-    c = bvi.cached(p, {"n": 4}, compute)            # other parameters: recomputed
-    assert len(calls) == 2 and np.array_equal(c["x"], np.arange(3) * 2)
-    p.write_bytes(b"not a zip")                      # corrupt file: recomputed
-    bvi.cached(p, {"n": 4}, compute)
-    assert len(calls) == 3
+    assert compute.calls == 1 and np.array_equal(a["x"], b["x"])
+    c = bvi.cached(p, {"n": 4}, compute)
+    assert compute.calls == 2 and np.array_equal(c["x"], np.arange(3) * 2)
+
+
+@pytest.mark.parametrize("content", [b"", b"not a zip", b"PK\x03\x04truncated"], ids=["zero-byte", "garbage", "truncated-header"])
+def test_unreadable_file_is_discarded_with_a_warning(tmp_path, content):
+    compute, p = Counter(), tmp_path / "c.npz"
+    p.write_bytes(content)
+    with pytest.warns(cache.CacheWarning, match="unreadable"):
+        out = bvi.cached(p, {"n": 3}, compute)
+    assert compute.calls == 1 and np.array_equal(out["x"], np.arange(3))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")                # healed: the next read is clean
+        bvi.cached(p, {"n": 3}, compute)
+    assert compute.calls == 1
+
+
+def test_truncated_real_file_heals(tmp_path):
+    compute, p = Counter(), tmp_path / "c.npz"
+    bvi.cached(p, {"n": 3}, lambda: {"x": np.random.default_rng(0).normal(size=20000)})
+    p.write_bytes(p.read_bytes()[: p.stat().st_size // 2])
+    with pytest.warns(cache.CacheWarning):
+        bvi.cached(p, {"n": 3}, compute)
+    assert compute.calls == 1
+
+
+def test_killed_writer_leaves_no_partial_file(tmp_path):
+    """A process killed while writing a large cache entry leaves the previous file intact."""
+    p = tmp_path / "c.npz"
+    bvi.cached(p, {"n": 1}, lambda: {"x": np.arange(5)})
+    script = textwrap.dedent(f"""
+        import os, signal, numpy as np
+        from bvi_lib import cache
+        real = np.savez
+        def savez_then_die(fh, **arrays):
+            real(fh, **arrays)          # bytes written to the temporary file ...
+            fh.flush()
+            os.kill(os.getpid(), signal.SIGKILL)   # ... and killed before the rename
+        np.savez = savez_then_die
+        cache.cached({str(p)!r}, {{"n": 2}}, lambda: {{"x": np.zeros(10**6)}})
+    """)
+    proc = subprocess.run([sys.executable, "-c", script], capture_output=True)
+    assert proc.returncode != 0
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        old = bvi.cached(p, {"n": 1}, lambda: pytest.fail("the old entry must still be readable"))
+    assert np.array_equal(old["x"], np.arange(5))
+
+
+def test_code_change_invalidates(tmp_path, monkeypatch):
+    compute, p = Counter(), tmp_path / "c.npz"
+    bvi.cached(p, {"n": 3}, compute)
+    monkeypatch.setattr(cache, "code_fingerprint", lambda: "another version of the code")
+    bvi.cached(p, {"n": 3}, compute)
+    assert compute.calls == 2
+
+
+def test_tree_fingerprint_follows_sources_and_data(tmp_path):
+    pkg, data = tmp_path / "pkg", tmp_path / "data"
+    pkg.mkdir(), data.mkdir()
+    (pkg / "a.py").write_text("S1 = 3.2\n")
+    (data / "t.csv").write_text("a\n1\n")
+    f0 = cache.tree_fingerprint(pkg, data, "0.1")
+    (pkg / "a.py").write_text("S1 = 3.3\n")            # the half-car geometry changed in code
+    f1 = cache.tree_fingerprint(pkg, data, "0.1")
+    (data / "t.csv").write_text("a\n2\n")
+    f2 = cache.tree_fingerprint(pkg, data, "0.1")
+    assert len({f0, f1, f2, cache.tree_fingerprint(pkg, data, "0.2")}) == 4
+    assert cache.code_fingerprint() == cache.code_fingerprint()
+
+
+def test_path_without_suffix_hits(tmp_path):
+    compute = Counter()
+    bvi.cached(tmp_path / "sweep", {"n": 3}, compute)
+    bvi.cached(tmp_path / "sweep", {"n": 3}, compute)
+    assert compute.calls == 1 and (tmp_path / "sweep.npz").exists()
+
+
+def test_keys_are_exact_for_arrays_and_refuse_inexact_objects(tmp_path):
+    compute, p = Counter(), tmp_path / "c.npz"
+    a = np.zeros(5000)
+    b = a.copy()
+    b[2500] = 1.0                                       # str(a) == str(b): both elide the middle
+    assert str(a) == str(b)
+    bvi.cached(p, {"w": a}, compute)
+    bvi.cached(p, {"w": b}, compute)
+    assert compute.calls == 2
+    with pytest.raises(TypeError, match="no exact JSON form"):
+        bvi.cached(p, {"g": np.random.default_rng(0)}, compute)
+    with pytest.raises(TypeError, match="key must be a dict"):
+        bvi.cached(p, ["n", 3], compute)
+    with pytest.raises(TypeError, match="numeric or string"):
+        bvi.cached(p, {"n": 9}, lambda: {"x": np.array([object()])})
