@@ -146,3 +146,176 @@ def test_bad_positions():
         bvi.initial_deflection(ss(), [-1.0])
     with pytest.raises(ValueError, match="same length"):
         bvi.static_deflection(ss(), [1.0], [1.0, 2.0], [1.0])
+
+
+# --- large axial tension: the bounded exponential basis ----------------------
+
+EI_T, M_T = 3.2448e9, 2052.0          # the regression bridge below (two 18 m spans)
+
+
+def _graded_nodes(x0, x1, k, c, n_min):
+    """FE nodes on [x0, x1] resolving boundary layers ``exp(-k s)`` at both ends.
+
+    The element size at distance ``s`` from the nearer end is
+    ``min((x1 - x0)/n_min, (c/k) exp(k s / 4))``: the Hermite-cubic error of a
+    layer, ``~ (k h_e)^4 exp(-k s)``, is then about ``c^4`` everywhere.
+    """
+    half, s = 0.5 * (x1 - x0), [0.0]
+    while True:
+        h = min((x1 - x0) / n_min, c / k * np.exp(k * s[-1] / 4))
+        if s[-1] + 1.5 * h >= half:
+            break
+        s.append(s[-1] + h)
+    s = np.array(s)
+    return np.concatenate([x0 + s, [x0 + half], x1 - s[::-1]])
+
+
+def _fe_static(bridge, q=0.0, Mo=0.0, settle=False, c=0.05, n_min=200):
+    """Independent reference: Hermite-cubic FE statics of a continuous bridge.
+
+    Structure stiffness ``K - K_G`` of :func:`bvi_lib.fe.element_matrices`,
+    consistent load of a uniform `q`, end moments ``EI w'' = -Mo`` as the
+    natural-boundary loads ``+Mo`` / ``-Mo`` on the end rotations, ``w``
+    prescribed at the supports.  Returns the nodes and the nodal ``w``.
+    """
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.linalg import spsolve
+    from bvi_lib.fe import element_matrices
+
+    sup = bridge.supports
+    k = np.sqrt(abs(bridge.P) / bridge.EI)
+    nodes = np.unique(np.concatenate([_graded_nodes(a, b, k, c, n_min) for a, b in zip(sup[:-1], sup[1:])]))
+    n_dof = 2 * nodes.size
+    rows, cols, vals, f = [], [], [], np.zeros(n_dof)
+    for e, l in enumerate(np.diff(nodes)):
+        K, KG, _ = element_matrices(l, bridge.EI, bridge.m, bridge.P)
+        dof = 2 * e + np.arange(4)
+        rows.append(np.repeat(dof, 4)); cols.append(np.tile(dof, 4)); vals.append((K - KG).ravel())
+        f[dof] += q * l * np.array([0.5, l / 12, 0.5, -l / 12])
+    A = coo_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n_dof, n_dof)).tocsr()
+    f[1] += Mo
+    f[-1] -= Mo
+    fixed = 2 * np.searchsorted(nodes, sup)
+    u = np.zeros(n_dof)
+    if settle:
+        u[fixed] = [bridge.support_displacement(i) for i in range(sup.size)]
+    free = np.setdiff1d(np.arange(n_dof), fixed)
+    u[free] = spsolve(A[free][:, free].tocsc(), f[free] - A[free][:, fixed] @ u[fixed])
+    return nodes, u[0::2]
+
+
+FE_CASES = {"self-weight": dict(q=-M_T * bvi.G), "camber": dict(Mo=3e6), "settlement": dict(settle=True)}
+
+
+@pytest.mark.parametrize("case", FE_CASES)
+@pytest.mark.parametrize("PL2_EI", [-1e0, -1e2, -1e4, -1e6, 1e0])
+def test_exact_against_fe_statics(PL2_EI, case):
+    """Exact solution against an independent method, Hermite-cubic FE statics
+    (graded mesh, every node compared, spans 18 m + 12 m, P L^2/EI from
+    -1e6 (tension) to +1 (compression), L = 18 m).
+
+    The mesh resolves the boundary layers (width 1/k, L/1000 at the largest
+    tension).  Its error, measured by halving c and the outer element size
+    (a clean h^4 sequence, x14-16 per halving under tension), is at most
+    8e-9 of max|w| at this mesh (camber at |P| L^2/EI >= 1e4; below 3e-9
+    otherwise, at |P| L^2/EI = 1 the round-off of the FE solve): tolerance
+    3e-8."""
+    b = bvi.Bridge(spans=[18.0, 12.0], EI=EI_T, m=M_T, prestress=bvi.Prestress(P=PL2_EI * EI_T / 18.0**2),
+                   settlement={1: 0.03})
+    kw = FE_CASES[case]
+    nodes, w_fe = _fe_static(b, **kw)
+    w = _exact(b, nodes, settle=kw.get("settle", False), q=kw.get("q", 0.0), Mo=kw.get("Mo", 0.0))
+    assert np.max(np.abs(w - w_fe)) < 3e-8 * np.max(np.abs(w))
+
+
+@pytest.mark.parametrize("PL2_EI", [1e6, 1e8])
+def test_taut_string_limit(PL2_EI):
+    """As the tension T grows, each of two equal continuous spans under a
+    uniform load q (upward) tends to the string w_s = q s (L - s) / (2 T),
+    s the distance from the nearer end support.
+
+    Boundary-layer analysis (outer solution plus layers exp(-k r); w = 0,
+    w'' = 0 at the end, w = 0, w' = 0 over the pier by symmetry) gives,
+    away from the layers and up to exp(-k L/4),
+    w = w_s - q/(T k^2) + b s,  b = -(q L/(2T) - q/(T k)) / (k L - 1),
+    i.e. w/w_s - 1 = -1/(k d) + O((kL)^-2), d = L - s the distance to the
+    pier: a relative correction O(1/(kL)), 2/(kL) at midspan.  Checked:
+    |w/w_s - 1| < 1.05/(k d) (measured coefficient 1.0002 to 1.007), and the
+    outer solution within 1e-12 (measured 9e-16)."""
+    L = 18.0
+    T = PL2_EI * EI_T / L**2
+    b = bvi.Bridge(spans=[L, L], EI=EI_T, m=M_T, prestress=bvi.Prestress(P=-T))
+    k = np.sqrt(PL2_EI) / L
+    q = -M_T * bvi.G
+    xi = np.array([0.25, 0.5, 0.75])
+    x = np.concatenate([xi * L, L + xi * L])
+    s = np.minimum(x, 2 * L - x)
+    w_s = q * s * (L - s) / (2 * T)
+    w = bvi.gravity_deflection(b, x)
+    assert np.all(np.abs(w / w_s - 1) < 1.05 / (k * (L - s)))
+    slope = -(q * L / (2 * T) - q / (T * k)) / (k * L - 1)
+    np.testing.assert_allclose(w, w_s - q / (T * k**2) + slope * s, rtol=1e-12)
+
+
+@pytest.mark.parametrize("P", [-3e10, -1e12])
+def test_large_tension_regression(P):
+    """Two 18 m spans, EI = 3.2448e9, m = 2052, self-weight, P = -3e10 (the
+    series/cosh basis gave 138 m or a singular matrix) and P = -1e12 (it gave
+    1e113 m): w, w', w'', w''' finite everywhere, the initial deflection
+    against Hermite-cubic FE (see test_exact_against_fe_statics) within 3e-8,
+    and w0(9 m) = -2.6129e-5 m for P = -3e10 (FE: same to 1e-9), close to the
+    string value -2.718e-5 m times 1 - 2/(kL) = 0.963."""
+    b = bvi.Bridge(spans=[18.0, 18.0], EI=EI_T, m=M_T, prestress=bvi.Prestress(P=P), gravity=True)
+    x = np.linspace(0.0, 36.0, 3601)
+    for v in _exact(b, x, q=-M_T * bvi.G, derivative=(0, 1, 2, 3)):
+        assert np.all(np.isfinite(v))
+    nodes, w_fe = _fe_static(b, q=-M_T * bvi.G)
+    w = bvi.initial_deflection(b, nodes)
+    assert np.max(np.abs(w - w_fe)) < 3e-8 * np.max(np.abs(w))
+    w9 = bvi.initial_deflection(b, [9.0])[0]
+    assert w9 == pytest.approx(np.interp(9.0, nodes, w_fe), rel=3e-8)
+    if P == -3e10:
+        assert w9 == pytest.approx(-2.6129e-5, rel=1e-4)
+
+
+def test_end_moments_under_large_tension():
+    """Simply supported tie-beam with end moments Mo under a tension T
+    (P = -1e12, boundary layer 1/k = L/316): closed form
+    w = (Mo/T) (1 - cosh(k (x - L/2)) / cosh(k L/2)), written with decaying
+    exponentials; EI w'' = -Mo at both ends."""
+    L, T, Mo = 18.0, 1e12, 3e6
+    b = bvi.Bridge(spans=[L], EI=EI_T, m=M_T, prestress=bvi.Prestress(P=-T, Mo=Mo))
+    k = np.sqrt(T / EI_T)
+    x = np.array([0.0, 0.01, 0.05, 0.2, 9.0, 17.9, 18.0])
+    exact = Mo / T * (1 - (np.exp(-k * x) + np.exp(-k * (L - x))) / (1 + np.exp(-k * L)))
+    np.testing.assert_allclose(bvi.prestress_camber(b, x), exact, rtol=1e-12, atol=1e-15 * Mo / T)
+    np.testing.assert_allclose(EI_T * _exact(b, np.array([0.0, L]), Mo=Mo, derivative=2), -Mo, rtol=1e-12)
+
+
+SWITCH_CASES = {
+    "self-weight": (dict(q=-M_T * bvi.G), 18.0),
+    "camber": (dict(Mo=3e6), 18.0),
+    "settlement": (dict(settle=True), 18.0),
+    # intervals of 5, 13 and 18 m: switch the 13 m one (mixed bases in a segment)
+    "point loads": (dict(loads=[(5.0, -1e5), (20.0, -2e5)]), 13.0),
+}
+
+
+@pytest.mark.parametrize("case", SWITCH_CASES)
+def test_continuity_across_basis_switch(case):
+    """Tensions just below and just above the switch to the bounded basis
+    (k h = _KH_BOUNDED on the interval of length h, P changed by 2e-12
+    relative) give the same w, w', w'', w''' within 1e-10 of each one's
+    maximum: both bases are exact, they differ only by round-off."""
+    from bvi_lib import statics
+
+    kw, h = SWITCH_CASES[case]
+    x = np.linspace(0.0, 36.0, 721)
+    out = []
+    for f in (1 - 1e-12, 1 + 1e-12):
+        T = EI_T * (statics._KH_BOUNDED / h) ** 2 * f
+        b = bvi.Bridge(spans=[18.0, 18.0], EI=EI_T, m=M_T, prestress=bvi.Prestress(P=-T), settlement={1: 0.03})
+        assert statics._is_bounded(-T / EI_T, h) == (f > 1)
+        out.append(_exact(b, x, derivative=(0, 1, 2, 3), **{"settle": False, **kw}))
+    for below, above in zip(*out):
+        assert np.max(np.abs(above - below)) < 1e-10 * np.max(np.abs(below))
