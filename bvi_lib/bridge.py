@@ -33,7 +33,7 @@ from typing import Mapping
 
 import numpy as np
 
-from ._validate import check_number
+from .checks import check_number
 
 #: Gravitational acceleration used throughout (m/s^2).  The thesis never
 #: states its value; 9.81 is the conventional engineering choice.

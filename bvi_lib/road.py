@@ -28,19 +28,41 @@ The thesis imposes "a nearly zero value at both ends of the bridge";
 here the sum is multiplied by a raised-cosine taper over ``taper`` metres at
 each end (exactly zero at x = 0 and x = L_p, 1 inside).
 
+Seeds and identity
+------------------
+``seed`` may be an int >= 0, ``None`` (a fresh seed is drawn from the
+operating system's entropy), a :class:`numpy.random.Generator` or a
+:class:`numpy.random.SeedSequence` (an int seed is drawn from it).  Either
+way the int actually used is recorded in ``seed`` (and how it was obtained
+in ``seed_source``), so every realization can be made again with
+``RoadProfile(..., seed=profile.seed)``.  Two profiles are equal when their
+realizations are: equality and hashing use :attr:`RoadProfile.fingerprint`,
+a SHA-256 of the phases and every parameter -- never the constructor
+arguments alone (two seedless profiles, or two drawn from one shared
+Generator, are different roads).
+
 Units: metres, upward positive, x from the left support.
 """
 from __future__ import annotations
 
+import hashlib
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
+
+from .checks import check_choice, check_number, check_seed
 
 #: ISO 8608 geometric-mean ``G_d(n0)`` (m^3) at n0 = 0.1 cycle/m.
 ISO_CLASSES = {c: 16e-6 * 4**i for i, c in enumerate("ABCDEFGH")}
 
 
-@dataclass(frozen=True)
+#: Largest number of FFT samples of the interpolant (:meth:`RoadProfile.fast`):
+#: 2**24 complex samples are about 1 GiB of work arrays.
+MAX_FFT_SAMPLES = 2**24
+
+
+@dataclass(frozen=True, eq=False)
 class RoadProfile:
     """A random ISO 8608 road profile over a bridge of length `length`.
 
@@ -50,8 +72,9 @@ class RoadProfile:
         "A" ... "H".
     length : float
         Profile length ``L_p`` (m), normally the bridge length.
-    seed : int
-        Seed of the random phases.
+    seed : int >= 0, None, numpy Generator or SeedSequence
+        Source of the random phases; the int used is recorded in ``seed``
+        (see the module docstring).
     spacing : float
         Sampling interval ``B`` (m); the shortest wavelength is ``B``
         (default 0.1 m, i.e. n up to 10 cycle/m).
@@ -60,7 +83,8 @@ class RoadProfile:
     amplitude : {"thesis", "iso"}
         See the module docstring.
     n0, w : float
-        Reference spatial frequency (cycle/m) and PSD exponent.
+        Reference spatial frequency (cycle/m) and PSD exponent (ISO 8608:
+        w = 2; 0 < w <= 5 accepted, a warning outside 1.5-3.5).
     """
 
     road_class: str
@@ -71,31 +95,61 @@ class RoadProfile:
     amplitude: str = "thesis"
     n0: float = 0.1
     w: float = 2.0
-    _coef: tuple = field(default=None, init=False, repr=False, compare=False)
-    _interp: object = field(default=None, init=False, repr=False, compare=False)
+    seed_source: str = field(default="given", init=False)
+    _coef: tuple = field(default=None, init=False, repr=False)
+    _interp: object = field(default=None, init=False, repr=False)
+    _fingerprint: str = field(default="", init=False, repr=False)
 
     def __post_init__(self):
-        cls = str(self.road_class).upper()
-        if cls not in ISO_CLASSES:
-            raise ValueError(f"unknown roughness class {self.road_class!r}; valid: A-H")
-        object.__setattr__(self, "road_class", cls)
+        if not isinstance(self.road_class, str) or self.road_class.upper() not in ISO_CLASSES:
+            raise ValueError(f"road_class must be one of the ISO 8608 classes 'A'-'H', got {self.road_class!r}")
+        object.__setattr__(self, "road_class", self.road_class.upper())
         for name in ("length", "spacing", "n0"):
-            v = float(getattr(self, name))
-            if not np.isfinite(v) or v <= 0:
-                raise ValueError(f"{name} must be positive, got {v!r}")
-        if not (0 <= float(self.taper) <= self.length / 2):
-            raise ValueError(f"taper must satisfy 0 <= taper <= length/2, got {self.taper!r}")
-        if self.amplitude not in ("thesis", "iso"):
-            raise ValueError(f"amplitude must be 'thesis' or 'iso', got {self.amplitude!r}")
+            object.__setattr__(self, name, check_number(name, getattr(self, name)))
+        w = check_number("w", self.w)
+        if w > 5:
+            raise ValueError(f"w (PSD exponent) must satisfy 0 < w <= 5 (ISO 8608: 2), got {w!r}")
+        if not 1.5 <= w <= 3.5:
+            warnings.warn(f"w = {w:g} is far from ISO 8608's w = 2 (measured roads: about 1.5-3.5)",
+                          UserWarning, stacklevel=3)
+        object.__setattr__(self, "w", w)
+        taper = check_number("taper", self.taper, positive=False)
+        if taper > self.length / 2:
+            raise ValueError(f"taper must satisfy 0 <= taper <= length/2 = {self.length / 2:g} m, got {taper!r}")
+        object.__setattr__(self, "taper", taper)
+        check_choice("amplitude", self.amplitude, ("thesis", "iso"))
         if self.spacing >= self.length:
-            raise ValueError("spacing must be smaller than length")
+            raise ValueError(f"spacing must be smaller than length ({self.length:g} m), got {self.spacing!r}")
         N = int(round(self.length / self.spacing))
+        if 40 * N > MAX_FFT_SAMPLES:
+            raise ValueError(f"length/spacing = {N} components: the interpolant would need about "
+                             f"{40 * N * 16 * 4 / 2**30:.1f} GiB; raise spacing or shorten length "
+                             f"(length/spacing <= {MAX_FFT_SAMPLES // 40})")
+        seed, source = check_seed("seed", self.seed)
+        object.__setattr__(self, "seed", seed)
+        object.__setattr__(self, "seed_source", source)
         dn = 1.0 / self.length
         n = dn * np.arange(1, N + 1)
         factor = 4.0 if self.amplitude == "thesis" else 2.0
         amp = np.sqrt(factor * self.psd(n) * dn)
         phase = np.random.default_rng(self.seed).uniform(0.0, 2 * np.pi, N)
         object.__setattr__(self, "_coef", (n, amp, phase))
+        h = hashlib.sha256(repr((self.road_class, self.length, self.spacing, self.taper, self.amplitude,
+                                 self.n0, self.w)).encode())
+        for a in (n, amp, phase):
+            h.update(a.tobytes())
+        object.__setattr__(self, "_fingerprint", h.hexdigest())
+
+    @property
+    def fingerprint(self) -> str:
+        """SHA-256 of this realization (phases, amplitudes and every parameter)."""
+        return self._fingerprint
+
+    def __eq__(self, other):
+        return isinstance(other, RoadProfile) and other.fingerprint == self.fingerprint
+
+    def __hash__(self):
+        return hash(self._fingerprint)
 
     @property
     def Gd_n0(self) -> float:
@@ -181,26 +235,49 @@ def road_function(road, length: float):
 
     Returns a callable ``f(x, derivative)`` or None for a smooth road.
     Accepts None, a :class:`RoadProfile`, a class letter ("A"-"H", seed 0),
-    or any callable ``r(x)`` (m, upward positive); for a plain callable the
-    slope is taken by central differences (h = 1 mm).
+    or any callable ``r(x)`` (m, upward positive).  A plain callable is
+    sampled on ``0 <= x <= length`` only; its slope is taken by central
+    differences (h = 1 mm), one-sided at the bridge ends, so a road defined
+    only on the bridge (``sqrt(x)``) is accepted.
     """
     if road is None:
         return None
     if isinstance(road, str):
         return RoadProfile(road, length)
     if isinstance(road, RoadProfile):
+        if road.length + 1e-9 < length:
+            warnings.warn(f"the road profile is {road.length:g} m long, shorter than the bridge "
+                          f"({length:g} m): the road is flat beyond it", UserWarning, stacklevel=3)
         return road
+    if isinstance(road, type):
+        raise TypeError(f"road: got the class {road.__name__}, not an instance")
     if callable(road):
         def f(x, derivative=0, r=road):
-            x = np.asarray(x, dtype=float)
+            x = np.clip(np.asarray(x, dtype=float), 0.0, length)
             if derivative == 0:
-                val = np.asarray(r(x), dtype=float)
+                val = _sample(r, x)
             else:
                 h = 1e-3
-                val = (np.asarray(r(x + h), dtype=float) - np.asarray(r(x - h), dtype=float)) / (2 * h)
-            val = np.broadcast_to(val, x.shape).astype(float)
-            if not np.all(np.isfinite(val)):
-                raise ValueError("the road callable returned non-finite values")
+                lo, hi = np.clip(x - h, 0.0, length), np.clip(x + h, 0.0, length)
+                val = (_sample(r, hi) - _sample(r, lo)) / (hi - lo)
             return val
         return f
-    raise ValueError(f"road must be None, a class letter, a RoadProfile or a callable r(x); got {road!r}")
+    raise TypeError(f"road must be None, a class letter 'A'-'H', a RoadProfile or a callable r(x); got {road!r:.80}")
+
+
+def _sample(r, x):
+    try:
+        val = np.asarray(r(x), dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"the road callable failed on an array of positions 0 <= x <= L: {exc}") from exc
+    try:
+        val = np.broadcast_to(val, x.shape).astype(float)
+    except ValueError:
+        raise ValueError(f"the road callable must return one elevation per position (shape {x.shape}), "
+                         f"got shape {val.shape}") from None
+    if not np.all(np.isfinite(val)):
+        raise ValueError("the road callable returned non-finite values on the bridge")
+    if np.max(np.abs(val)) > 0.5:
+        warnings.warn(f"the road callable reaches |r| = {np.max(np.abs(val)):.3g} m: far beyond any road "
+                      "roughness (metres, not millimetres?)", UserWarning, stacklevel=4)
+    return val

@@ -40,14 +40,20 @@ import numpy as np
 from scipy.interpolate import CubicHermiteSpline
 
 from . import newmark
+from .bridge import G, Bridge
+from .checks import (check_bool, check_choice, check_instance, check_int, check_number, check_positions,
+                     check_real)
 from .modal import ModalBasis, modal_analysis
-from .bridge import G
-from .road import road_function
+from .road import RoadProfile, road_function
 from .statics import initial_deflection
 from .vehicles import as_systems
 
 _GRID_STEP = 1e-2        # m, interpolation grid of the mode shapes and w_0
 _ROAD_STEP = 5e-3        # m, finest interpolation grid when there is roughness
+
+#: Largest memory (bytes) a run may plan for its tables and histories; beyond
+#: it :func:`simulate` refuses up front, with the estimate and what to change.
+MAX_RUN_BYTES = 6 * 2**30
 
 
 class ConvergenceError(RuntimeError):
@@ -161,6 +167,15 @@ class SimulationResult:
     iterations : ndarray of int, shape (n_steps,)
         Iterations per step (iterative scheme; ones for coupled).
     scheme : str
+    road : None, RoadProfile or callable
+        The road the run used (a class letter becomes its RoadProfile, with
+        ``road.seed`` recorded).
+    initial, weight
+        As passed to :func:`simulate`.
+
+    The inputs of a run are all recorded: ``bridge``, ``vehicles``, ``road``,
+    ``speed``, ``dt``, ``scheme``, ``method`` (of the modal basis) and
+    :attr:`inputs` summarises them.
     """
 
     time: np.ndarray
@@ -186,6 +201,23 @@ class SimulationResult:
     _modetable: object = field(default=None, repr=False)
     initial: str = "exact"
     weight: bool = True
+    road: object = None
+
+    @property
+    def method(self) -> str:
+        """Modal method of the run ("ritz" or "fe")."""
+        return self.modes.method
+
+    @property
+    def inputs(self) -> dict:
+        """What the run was made from (enough to repeat it)."""
+        road = self.road
+        if isinstance(road, RoadProfile):
+            road = {"road_class": road.road_class, "length": road.length, "seed": road.seed,
+                    "seed_source": road.seed_source, "fingerprint": road.fingerprint}
+        return {"bridge": self.bridge, "vehicles": list(self.vehicles), "road": road, "speed": self.speed,
+                "dt": self.dt, "scheme": self.scheme, "method": self.method, "n_modes": self.modes.n_modes,
+                "n_functions": self.modes.n_functions, "initial": self.initial, "weight": self.weight}
 
     # --- kinematics -------------------------------------------------------
     @property
@@ -206,7 +238,7 @@ class SimulationResult:
     # --- bridge responses -------------------------------------------------
     def _field(self, coords, x):
         scalar = np.ndim(x) == 0
-        W = self.modes.shapes(np.atleast_1d(x))          # (n_modes, n_x)
+        W = self.modes.shapes(check_positions("x", x, 0.0, self.bridge.length))   # (n_modes, n_x)
         out = coords @ W
         return out[:, 0] if scalar else out
 
@@ -229,7 +261,7 @@ class SimulationResult:
 
     def initial_shape(self, x) -> np.ndarray:
         """w_0(x) used in this run (m), exact or modal as requested."""
-        x = np.atleast_1d(np.asarray(x, dtype=float))
+        x = check_positions("x", x, 0.0, self.bridge.length)
         if self.initial == "none":
             return np.zeros(x.size)
         if self.initial == "exact":
@@ -252,8 +284,12 @@ class SimulationResult:
         return out
 
     # --- vehicle responses -----------------------------------------------
+    def _vehicle(self, i) -> int:
+        return check_int("i (vehicle index)", i, 0, len(self.vehicles) - 1)
+
     def vehicle_dofs(self, i: int = 0) -> dict:
         """DOF histories of vehicle i: {name: (Z, Zd, Zdd)} each (n_steps,)."""
+        i = self._vehicle(i)
         sys_ = self.systems[i]
         o = self.dof_offsets[i]
         return {nm: (self.Z[:, o + j], self.Zd[:, o + j], self.Zdd[:, o + j])
@@ -261,6 +297,7 @@ class SimulationResult:
 
     def acceleration_of(self, i: int) -> np.ndarray:
         """Body vertical acceleration of vehicle i (m/s^2), shape (n_steps,)."""
+        i = self._vehicle(i)
         sys_ = self.systems[i]
         if sys_.body is None:
             raise ValueError(f"vehicle {i} ({type(self.vehicles[i]).__name__}) has no body DOF")
@@ -273,6 +310,7 @@ class SimulationResult:
 
     def axles_of(self, i: int) -> np.ndarray:
         """Global axle indices of vehicle i."""
+        i = self._vehicle(i)
         return np.nonzero(self.axle_vehicle == i)[0]
 
     def on_bridge_window(self, i: int = 0) -> np.ndarray:
@@ -294,33 +332,58 @@ class SimulationResult:
 
 
 # ----------------------------------------------------------------------
-def _validate(speed, dt, scheme, gap, t_extra, tol, initial, max_iter):
-    for name, v in (("speed", speed), ("dt", dt)):
-        if not np.isfinite(v) or v <= 0:
-            raise ValueError(f"{name} must be a positive finite number, got {v!r}")
-    if scheme not in ("coupled", "iterative"):
-        raise ValueError(f"scheme must be 'coupled' or 'iterative', got {scheme!r}")
-    if not np.isfinite(gap) or gap <= 0:
-        raise ValueError(f"gap (rear axle to next front axle, m) must be > 0, got {gap!r}; "
-                         "a gap <= 0 overlaps the vehicles")
-    if not np.isfinite(t_extra) or t_extra < 0:
-        raise ValueError(f"t_extra must be >= 0, got {t_extra!r}")
-    if not (0 < tol < 1):
-        raise ValueError(f"tol must satisfy 0 < tol < 1, got {tol!r}")
-    if initial not in ("exact", "modal", "none"):
-        raise ValueError(f"initial must be 'exact', 'modal' or 'none', got {initial!r}")
-    if int(max_iter) < 1:
-        raise ValueError(f"max_iter must be >= 1, got {max_iter!r}")
+def _validate(bridge, speed, dt, scheme, gap, t_extra, tol, initial, max_iter, weight, n_modes, method):
+    check_instance("bridge", bridge, Bridge, "(bvi_lib.Bridge)")
+    out = dict(speed=check_number("speed [m/s]", speed), dt=check_number("dt [s]", dt),
+               gap=check_number("gap (rear axle to next front axle) [m]", gap),
+               t_extra=check_number("t_extra [s]", t_extra, positive=False),
+               tol=check_real("tol", tol, 0.0, 1.0, lo_open=True, hi_open=True),
+               max_iter=check_int("max_iter", max_iter, 1, 100000), weight=check_bool("weight", weight),
+               n_modes=check_int("n_modes", n_modes, 1, 400))
+    check_choice("scheme", scheme, ("coupled", "iterative"))
+    check_choice("initial", initial, ("exact", "modal", "none"))
+    check_choice("method", method, ("ritz", "fe"))
+    return out
 
 
-def check_time_step(modes: ModalBasis, dt: float, points_per_period: float = 10.0):
-    """Warn when dt resolves the highest mode kept with fewer than
-    `points_per_period` steps per period (Newmark's average acceleration is
-    unconditionally stable, but its period error grows as (omega dt)^2/12)."""
-    T = 2 * np.pi / modes.omega[-1]
+def estimate_bytes(n_steps: int, n_axles: int, n_modes: int, n_vehicle_dofs: int, length: float,
+                   grid_step: float = _GRID_STEP) -> int:
+    """Memory a run plans for (bytes): axle tables, histories and interpolation grids.
+
+    Axle tables ``phi, dphi`` (n_steps, n_axles, n_modes) and road samples
+    (n_steps, n_axles), histories q, qd, qdd, Z, Zd, Zdd, F, and the
+    cubic-Hermite grids of the modes (4 coefficients per node and mode).
+    """
+    tables = 8 * n_steps * n_axles * (2 * n_modes + 2)
+    histories = 8 * n_steps * (3 * n_modes + 3 * n_vehicle_dofs + n_axles + 2)
+    grids = 8 * (length / grid_step) * (4 * n_modes + 8) * 2
+    return int(tables + histories + grids)
+
+
+def vehicle_frequencies_hz(systems) -> np.ndarray:
+    """Natural frequencies (Hz) of the vehicles on a rigid road (contact springs included)."""
+    out = []
+    for sys_ in systems:
+        if sys_.n_dof:
+            w2 = np.linalg.eigvals(np.linalg.solve(sys_.M, sys_.K)).real
+            out.extend(np.sqrt(np.clip(w2, 0.0, None)) / (2 * np.pi))
+    return np.asarray(out)
+
+
+def check_time_step(modes: ModalBasis, dt: float, points_per_period: float = 10.0, systems=()):
+    """Warn when dt resolves the highest bridge mode kept, or the highest
+    vehicle frequency, with fewer than `points_per_period` steps per period
+    (Newmark's average acceleration is unconditionally stable, but its period
+    error grows as (omega dt)^2/12: a stiff light wheel at a coarse dt is
+    silently wrong otherwise)."""
+    f_b = modes.frequencies_hz[-1]
+    f_v = vehicle_frequencies_hz(systems)
+    f_max, what = f_b, f"mode {modes.n_modes} ({f_b:.2f} Hz)"
+    if f_v.size and f_v.max() > f_b:
+        f_max, what = f_v.max(), f"the vehicle's highest frequency ({f_v.max():.2f} Hz)"
+    T = 1.0 / f_max
     if dt > T / points_per_period:
-        warnings.warn(f"dt = {dt:g} s is coarse for mode {modes.n_modes} "
-                      f"({modes.frequencies_hz[-1]:.2f} Hz, period {T:.4g} s): fewer than "
+        warnings.warn(f"dt = {dt:g} s is coarse for {what}, period {T:.4g} s: fewer than "
                       f"{points_per_period:g} steps per period; use dt <= {T / points_per_period:.3g} s",
                       UserWarning, stacklevel=3)
 
@@ -371,16 +434,21 @@ def simulate(bridge, vehicles, speed: float = 20.0, dt: float = 1e-4, n_modes: i
     -------
     SimulationResult
     """
-    speed, dt, gap, t_extra = float(speed), float(dt), float(gap), float(t_extra)
-    _validate(speed, dt, scheme, gap, t_extra, tol, initial, max_iter)
-    if modes is None:
-        modes = modal_analysis(bridge, n_modes, method, n_functions=n_functions)
-    elif modes.bridge != bridge:
-        raise ValueError("modes were computed for a different bridge")
-    check_time_step(modes, dt)
+    v_ = _validate(bridge, speed, dt, scheme, gap, t_extra, tol, initial, max_iter, weight, n_modes, method)
+    speed, dt, gap, t_extra, tol, max_iter = (v_[k] for k in ("speed", "dt", "gap", "t_extra", "tol", "max_iter"))
     vlist = list(vehicles) if isinstance(vehicles, (list, tuple)) else [vehicles]
     systems = as_systems(vlist)
     L = bridge.length
+    if modes is None:
+        modes = modal_analysis(bridge, v_["n_modes"], method, n_functions=n_functions)
+    else:
+        check_instance("modes", modes, ModalBasis, "(from bvi_lib.modal_analysis)")
+        if modes.bridge != bridge:
+            raise ValueError("modes were computed for a different bridge")
+    check_time_step(modes, dt, systems=systems)
+    if speed > 100.0 and any(sys_.n_dof for sys_ in systems):
+        warnings.warn(f"speed = {speed:g} m/s ({3.6 * speed:.0f} km/h) is beyond any road vehicle's; "
+                      "is it in km/h instead of m/s?", UserWarning, stacklevel=2)
 
     # convoy geometry
     offsets, owner, front = [], [], 0.0
@@ -394,7 +462,7 @@ def simulate(bridge, vehicles, speed: float = 20.0, dt: float = 1e-4, n_modes: i
     Mv, Cv, Kv = (np.zeros((nv, nv)) for _ in range(3))
     A = np.zeros((offsets.size, nv))
     kc, cc, Ws = (np.concatenate([getattr(s, f) for s in systems]) for f in ("kc", "cc", "Ws"))
-    if not weight:
+    if not v_["weight"]:
         Ws = np.zeros_like(Ws)
     k = 0
     for s, o in zip(systems, dof_off):
@@ -406,6 +474,12 @@ def simulate(bridge, vehicles, speed: float = 20.0, dt: float = 1e-4, n_modes: i
     # time grid and axle positions
     t_end = (L + offsets.max()) / speed + t_extra
     ns = int(np.ceil(t_end / dt - 1e-9)) + 1
+    need = estimate_bytes(ns, offsets.size, modes.n_modes, nv, L)
+    if need > MAX_RUN_BYTES:
+        raise ValueError(f"this run would need about {need / 2**30:.1f} GiB ({ns} steps x {offsets.size} axles x "
+                         f"{modes.n_modes} modes, {L:g} m of interpolation grid); the limit is "
+                         f"{MAX_RUN_BYTES / 2**30:.0f} GiB: raise dt (now {dt:g} s), shorten t_extra "
+                         f"(now {t_extra:g} s) or the bridge, or keep fewer modes")
     t = np.arange(ns) * dt
     x = speed * t[:, None] - offsets[None, :]
     on = (x >= 0) & (x <= L)
@@ -415,14 +489,13 @@ def simulate(bridge, vehicles, speed: float = 20.0, dt: float = 1e-4, n_modes: i
     if table is None:
         table = modes._cache["table"] = _ModeTable(modes)
     rfun = road_function(road, L)
-    try:
-        key = ("profile", initial, road)
-        profile = modes._cache.get(key)
-    except TypeError:                     # unhashable road callable
-        key, profile = None, None
+    # a RoadProfile is keyed by its realization (fingerprint); a plain callable is never cached
+    # (the same function object can return other values after its globals change)
+    key = ("profile", initial, rfun.fingerprint if isinstance(rfun, RoadProfile) else None)
+    profile = modes._cache.get(key) if rfun is None or isinstance(rfun, RoadProfile) else None
     if profile is None:
         profile = _profile_table(bridge, modes, rfun, initial)
-        if key is not None:
+        if rfun is None or isinstance(rfun, RoadProfile):
             modes._cache[key] = profile
     nb = modes.n_modes
     pkey = ("phi", speed, dt, ns, tuple(offsets))
@@ -488,4 +561,5 @@ def simulate(bridge, vehicles, speed: float = 20.0, dt: float = 1e-4, n_modes: i
                             axle_vehicle=owner, dof_offsets=dof_off, q=out["q"], qd=out["qd"],
                             qdd=out["qdd"], Z=out["Z"], Zd=out["Zd"], Zdd=out["Zdd"],
                             contact_forces=out["F"], iterations=iters, scheme=scheme,
-                            _profile=profile, _modetable=table, initial=initial, weight=weight)
+                            _profile=profile, _modetable=table, initial=initial, weight=v_["weight"],
+                            road=rfun if isinstance(rfun, RoadProfile) or rfun is None else road)

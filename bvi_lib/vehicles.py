@@ -31,7 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._validate import check_number
+from .checks import check_number
 from .bridge import G
 
 

@@ -42,7 +42,7 @@ def test_same_seed_same_profile_other_seed_other_profile():
     assert not np.allclose(bvi.RoadProfile("A", 36, seed=1)(x), bvi.RoadProfile("A", 36, seed=2)(x))
 
 
-@pytest.mark.parametrize("kw, match", [(dict(road_class="Q"), "roughness class"),
+@pytest.mark.parametrize("kw, match", [(dict(road_class="Q"), "road_class"),
                                        (dict(length=-1.0), "length"),
                                        (dict(amplitude="psd"), "amplitude"),
                                        (dict(taper=30.0), "taper")])

@@ -174,7 +174,7 @@ def test_roughness_class_scaling_of_vehicle_response():
     (dict(dt=0.0), ValueError, "dt"),
     (dict(scheme="explicit"), ValueError, "scheme"),
     (dict(gap=0.0), ValueError, "gap"),
-    (dict(road="Z"), ValueError, "roughness class"),
+    (dict(road="Z"), ValueError, "road_class"),
     (dict(road=lambda x: np.full_like(x, np.nan)), ValueError, "non-finite"),
     (dict(road=lambda x: np.full_like(x, 1e305)), bvi.ConvergenceError, "diverged"),
     (dict(scheme="iterative", tol=1e-14, max_iter=1), bvi.ConvergenceError, "did not converge"),

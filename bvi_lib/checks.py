@@ -1,0 +1,152 @@
+"""Input checks shared by the public API.
+
+Every check names the parameter and the valid range in its message:
+``TypeError`` for a value of the wrong kind (a string, ``None``, a list
+where a number is needed, a class where an instance is needed, a non-bool
+flag), ``ValueError`` for a value of the right kind outside its range
+(non-finite, negative, beyond a physical limit).  Booleans are never taken
+as numbers and numbers never as booleans.
+"""
+from __future__ import annotations
+
+import numbers
+import operator
+
+import numpy as np
+
+
+def _kind(value) -> str:
+    return f"{type(value).__name__} {value!r:.60}"
+
+
+def check_real(name: str, value, lo=None, hi=None, lo_open: bool = False, hi_open: bool = False) -> float:
+    """``float(value)`` for a finite real number within the given bounds.
+
+    Parameters
+    ----------
+    name : str
+        Parameter name used in the message.
+    lo, hi : float, optional
+        Bounds; ``lo_open``/``hi_open`` make them strict.
+    """
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Real, np.floating, np.integer)):
+        if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
+            value = value.item()
+        else:
+            raise TypeError(f"{name} must be a real number{_range(lo, hi, lo_open, hi_open)}, got {_kind(value)}")
+    v = float(value)
+    bad = not np.isfinite(v)
+    bad |= lo is not None and (v <= lo if lo_open else v < lo)
+    bad |= hi is not None and (v >= hi if hi_open else v > hi)
+    if bad:
+        raise ValueError(f"{name} must be a finite number{_range(lo, hi, lo_open, hi_open)}, got {value!r}")
+    return v
+
+
+def _range(lo, hi, lo_open, hi_open) -> str:
+    if lo is None and hi is None:
+        return ""
+    if hi is None:
+        return f" {'>' if lo_open else '>='} {lo:g}"
+    if lo is None:
+        return f" {'<' if hi_open else '<='} {hi:g}"
+    return f" in {'(' if lo_open else '['}{lo:g}, {hi:g}{')' if hi_open else ']'}"
+
+
+def check_number(name: str, value, positive: bool = True) -> float:
+    """A finite number > 0 (or >= 0 with ``positive=False``)."""
+    return check_real(name, value, lo=0.0, lo_open=positive)
+
+
+def check_int(name: str, value, lo=None, hi=None) -> int:
+    """An integer (Python or numpy; not a bool, not a float) within [lo, hi]."""
+    if isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{name} must be an integer{_range(lo, hi, False, False)}, got {_kind(value)}")
+    try:
+        v = operator.index(value)
+    except TypeError:
+        raise TypeError(f"{name} must be an integer{_range(lo, hi, False, False)}, got {_kind(value)}") from None
+    if (lo is not None and v < lo) or (hi is not None and v > hi):
+        raise ValueError(f"{name} must be an integer{_range(lo, hi, False, False)}, got {value!r}")
+    return int(v)
+
+
+def check_bool(name: str, value) -> bool:
+    """A real boolean (``"no"``, ``"False"``, 0 or None are refused: they would read as True/False silently)."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{name} must be True or False, got {_kind(value)}")
+    return bool(value)
+
+
+def check_choice(name: str, value, options):
+    """`value` if it is one of `options` (compared by equality, type-checked)."""
+    opts = tuple(options)
+    try:
+        ok = any(type(value) is type(o) and value == o for o in opts)
+    except Exception:                                  # noqa: BLE001 - an uncomparable value is not a choice
+        ok = False
+    if not ok:
+        raise ValueError(f"{name} must be one of {', '.join(repr(o) for o in opts)}; got {value!r}")
+    return value
+
+
+def check_seed(name: str, value) -> tuple:
+    """The int seed to use and how it was obtained.
+
+    Accepts an int >= 0 (``"given"``), None (a fresh seed from the operating
+    system's entropy, ``"drawn from entropy"``), a
+    :class:`numpy.random.Generator` (an int drawn from it, ``"drawn from a
+    Generator"``) or a :class:`numpy.random.SeedSequence`.
+
+    Returns
+    -------
+    (int, str)
+    """
+    if value is None:
+        return int(np.random.SeedSequence().entropy), "drawn from entropy"
+    if isinstance(value, np.random.Generator):
+        return int(value.integers(0, 2**63 - 1)), "drawn from a Generator"
+    if isinstance(value, np.random.SeedSequence):
+        return int(value.generate_state(2, np.uint64).astype(object)[0]), "drawn from a SeedSequence"
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Integral, np.integer)):
+        raise TypeError(f"{name} must be an int >= 0, None, a numpy Generator or SeedSequence; got {_kind(value)}")
+    if value < 0:
+        raise ValueError(f"{name} must be an int >= 0, got {value!r}")
+    return int(value), "given"
+
+
+def check_array(name: str, value, ndim: int | None = 1, finite: bool = True) -> np.ndarray:
+    """A float array of `ndim` dimensions (scalars promoted for ndim=1), finite if asked."""
+    if value is None or isinstance(value, (str, bytes, dict)):
+        raise TypeError(f"{name} must be an array of numbers, got {_kind(value)}")
+    try:
+        a = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be an array of numbers, got {_kind(value)}") from None
+    if ndim == 1:
+        a = np.atleast_1d(a)
+    if ndim is not None and a.ndim != ndim:
+        raise ValueError(f"{name} must be {ndim}-dimensional, got shape {a.shape}")
+    if finite and not np.all(np.isfinite(a)):
+        raise ValueError(f"{name} must hold finite numbers only (found NaN or inf)")
+    return a
+
+
+def check_positions(name: str, value, lo: float, hi: float) -> np.ndarray:
+    """1-D finite positions within [lo, hi] (m)."""
+    x = check_array(name, value)
+    if np.any((x < lo) | (x > hi)):
+        raise ValueError(f"{name} must lie on the bridge, {lo:g} <= {name} <= {hi:g} m; "
+                         f"got values in [{x.min():g}, {x.max():g}]")
+    return x
+
+
+def check_instance(name: str, value, types, hint: str = ""):
+    """`value` if it is an instance of `types`; a class passed instead of an instance is named as such."""
+    if isinstance(value, type):
+        raise TypeError(f"{name}: got the class {value.__name__}, not an instance; create one, "
+                        f"e.g. {value.__name__}(...){' ' + hint if hint else ''}")
+    if not isinstance(value, types):
+        names = " or ".join(t.__name__ for t in (types if isinstance(types, tuple) else (types,)))
+        raise TypeError(f"{name} must be a {names}{' ' + hint if hint else ''}, got {_kind(value)}")
+    return value
