@@ -23,7 +23,9 @@ Two schemes:
     The thesis's uncoupled scheme: at every step the vehicle is advanced
     with the bridge's current estimate under the wheels, the contact forces
     are applied to the bridge, and the two are iterated until the change of
-    the bridge deflection under the wheels (Eq. 2.20) is below ``tol``.
+    the bridge deflection under the wheels (Eq. 2.20), the change of the
+    contact forces and of the modal state, and the equilibrium residual are
+    all within ``tol`` (Eq. 2.20 alone passes wrong forces for stiff tires).
 
 Newmark constants: ``gamma = 1/2``, ``beta = 1/4`` (average acceleration),
 total (not incremental) form, so time-varying matrices are exact at
@@ -237,96 +239,253 @@ def run_coupled(omega2, cb, Mv, Cv, Kv, A, kc, cc, Ws, phi, dphi, u0, du0, v, k,
     return OK, ns
 
 
+#: Round-off allowance of the convergence tests, relative to the magnitude of
+#: the terms that cancel in the tested quantity (a thousand units of round-off):
+#: no iteration can make a difference smaller than the resolution of its terms.
+_ROUNDOFF = 1e3 * np.finfo(np.float64).eps
+
+#: The iteration is declared divergent when its step (energy norm of the change
+#: of q) grows this many times in a row while still above the tolerance.
+_GROWTH_LIMIT = 3
+
+
+@njit(cache=True)
+def _road(n, phi, dphi, u0, du0, v, qs, qds, w, u, ud):
+    """Bridge deflection w = phi.q under the axles of step n and the road
+    u = u0 + w, u' = du0 + phi.q' + v dphi.q."""
+    na, nb = phi.shape[1], phi.shape[2]
+    for kk in range(na):
+        s = 0.0; sd = 0.0
+        for i in range(nb):
+            s += phi[n, kk, i] * qs[i]
+            sd += phi[n, kk, i] * qds[i] + v * dphi[n, kk, i] * qs[i]
+        w[kk] = s
+        u[kk] = u0[n, kk] + s
+        ud[kk] = du0[n, kk] + sd
+
+
+@njit(cache=True)
+def _rates(x, xn, xdn, xddn, k, xd, xdd):
+    """Newmark velocity and acceleration at t_{n+1} from the displacement x."""
+    a0, a2, a3, g0, g1 = k[0], k[2], k[3], k[6], k[7]
+    for i in range(x.size):
+        acc = a0 * (x[i] - xn[i]) - a2 * xdn[i] - a3 * xddn[i]
+        xd[i] = xdn[i] + g0 * xddn[i] + g1 * acc
+        xdd[i] = acc
+
+
+@njit(cache=True)
+def _vehicle_step(Kvinv, A, kc, cc, hv, u, ud, zn, zdn, zddn, k, rv, z, zd, zdd):
+    """Vehicle at t_{n+1} on the road u, u': Kveff z = hv + A^T (kc u + cc u')."""
+    na, nv = A.shape
+    for j in range(nv):
+        s = hv[j]
+        for kk in range(na):
+            s += A[kk, j] * (kc[kk] * u[kk] + cc[kk] * ud[kk])
+        rv[j] = s
+    for j in range(nv):
+        s = 0.0
+        for l in range(nv):
+            s += Kvinv[j, l] * rv[l]
+        z[j] = s
+    _rates(z, zn, zdn, zddn, k, zd, zdd)
+
+
+@njit(cache=True)
+def _contact_forces(A, kc, cc, Ws, z, zd, u, ud, Fk, Fmag):
+    """F_k = kc (a.z - u) + cc (a.z' - u') - Ws and the size of its terms, Fmag_k
+    (the round-off of F_k is ~ eps Fmag_k: large for stiff tires)."""
+    na, nv = A.shape
+    for kk in range(na):
+        az = 0.0; azd = 0.0
+        for j in range(nv):
+            az += A[kk, j] * z[j]
+            azd += A[kk, j] * zd[j]
+        Fk[kk] = kc[kk] * (az - u[kk]) + cc[kk] * (azd - ud[kk]) - Ws[kk]
+        Fmag[kk] = kc[kk] * (abs(az) + abs(u[kk])) + cc[kk] * (abs(azd) + abs(ud[kk])) + Ws[kk]
+
+
+@njit(cache=True)
+def _equilibrium_ok(n, phi, kb, hb, qs, Kveff, A, kc, cc, hv, zs, u, ud, Fk, Fmag, Fscale, tol):
+    """Residuals of both Newmark step equations at the state (qs, zs), with the
+    contact forces Fk recomputed from that state, within tol of the force scale
+    (plus the round-off allowance of the terms), ``Fscale_k = max(|F_k|, Ws_k)``:
+
+    bridge  ``kb q - hb - sum_k phi_k F_k``, against ``tol sum_k |phi_k| Fscale_k``;
+    vehicle ``Kveff z - hv - A^T (kc u + cc u')``, against ``tol sum_k |a_k| Fscale_k``.
+
+    The vehicle residual is round-off (its step is solved on this road); the
+    bridge one is ``sum_k phi_k (F_used - F_k)``, the force mismatch in modal
+    form: evaluated from the equations, it also guards the algebra above.
+    """
+    na, nb = phi.shape[1], phi.shape[2]
+    nv = A.shape[1]
+    for i in range(nb):
+        r = kb[i] * qs[i] - hb[i]
+        size = abs(kb[i] * qs[i]) + abs(hb[i])
+        allowed = 0.0
+        for kk in range(na):
+            r -= phi[n, kk, i] * Fk[kk]
+            size += abs(phi[n, kk, i]) * Fmag[kk]
+            allowed += abs(phi[n, kk, i]) * Fscale[kk]
+        if not abs(r) <= tol * allowed + _ROUNDOFF * size:
+            return False
+    for j in range(nv):
+        r = -hv[j]
+        size = abs(hv[j])
+        allowed = 0.0
+        for l in range(nv):
+            r += Kveff[j, l] * zs[l]
+            size += abs(Kveff[j, l] * zs[l])
+        for kk in range(na):
+            p = A[kk, j] * (kc[kk] * u[kk] + cc[kk] * ud[kk])
+            r -= p
+            size += abs(p)
+            allowed += abs(A[kk, j]) * Fscale[kk]
+        if not abs(r) <= tol * allowed + _ROUNDOFF * size:
+            return False
+    return True
+
+
 @njit(cache=True)
 def run_iterative(omega2, cb, Mv, Cv, Kv, A, kc, cc, Ws, phi, dphi, u0, du0, v, k, X0, Xd0, Xdd0,
                   tol, w_floor, max_iter, q, qd, qdd, Z, Zd, Zdd, F, iters):
-    """Iterative (uncoupled) scheme; returns (status, step)."""
+    """Iterative (uncoupled) scheme; returns (status, step).
+
+    Step n+1 starts from a constant-acceleration predictor of the bridge and
+    the vehicle riding on it.  One iteration (``iters`` counts them) is a
+    bridge step under the current contact forces followed by a vehicle step
+    on the road of the new bridge state, which gives new contact forces.  So
+    the accepted vehicle state always satisfies its own equation exactly on
+    the accepted road, and the only residual is the mismatch between the
+    force the bridge was solved with and the force the final state implies.
+    The iterate is accepted when all of these hold:
+
+    1. the thesis's test, Eq. (2.20): ``sqrt(sum_k (dw_k / max(|w_k|, w_floor))^2) < tol``
+       (w under the axles);
+    2. contact forces: ``|dF_k| <= tol max(|F_k|, Ws_k) + r_k`` for every axle.
+       ``dF`` is exactly that mismatch, and it bounds the step's force error:
+       for one axle ``F - F_exact = H/(1 + H) dF`` with ``H`` the iteration
+       gain, so this test cannot pass with wrong forces, however fast or slow
+       the iteration converges.  (A relative change of w cannot see a stiff
+       tire's force error: kc |dw| can be many times |F| while |dw| << |w|.)
+       The floor ``r_k = 1e3 eps (kc_k (|a_k.z| + |u_k|) + cc_k (|a_k.z'| + |u_k'|)
+       + Ws_k)`` is the resolution of ``F_k``, a difference of two nearly equal
+       terms of size ``kc |u|`` for stiff tires: it keeps the test satisfiable
+       where ``F_k`` and ``Ws_k`` vanish (``weight=False``, a zero crossing)
+       without hiding anything physical (``kc |u|`` itself as the floor would:
+       for kt = 1e12 N/m it is 1e9 N against axle loads of 3e4 N);
+    3. modal state: ``||dq|| <= tol max(||q||, w_floor / max ||phi||)`` (2-norms;
+       below the floor no axle position can see a deflection above w_floor);
+    4. equilibrium: the residuals of the bridge and vehicle step equations at the
+       accepted state, contact forces recomputed from it, within ``tol`` of the
+       force scale (:func:`_equilibrium_ok`).
+
+    Returns NOT_CONVERGED if they are not all met within ``max_iter``
+    iterations, DIVERGED as soon as the iterate is not finite or its change
+    (energy norm ``sqrt(sum kb dq^2)``) has grown :data:`_GROWTH_LIMIT` times
+    in a row while above the tolerance (iteration gain above 1: the vehicle's
+    dynamic stiffness at the contacts exceeds the bridge's).
+    """
     ns, na, nb = phi.shape
     nv = Mv.shape[0]
     a0, a1, a2, a3, a4, a5, g0, g1 = k[0], k[1], k[2], k[3], k[4], k[5], k[6], k[7]
+    dt = g0 + g1
     Kveff = Kv + a0 * Mv + a1 * Cv
     Kvinv = np.linalg.inv(Kveff) if nv > 0 else np.zeros((0, 0))
     kb = omega2 + a0 + a1 * cb
+    phimax = 0.0
+    for n in range(ns):
+        for kk in range(na):
+            s = 0.0
+            for i in range(nb):
+                s += phi[n, kk, i] ** 2
+            phimax = max(phimax, np.sqrt(s))
+    q_floor = w_floor / phimax if phimax > 0.0 else w_floor
     qn = X0[:nb].copy(); qdn = Xd0[:nb].copy(); qddn = Xdd0[:nb].copy()
     zn = X0[nb:].copy(); zdn = Xd0[nb:].copy(); zddn = Xdd0[nb:].copy()
-    qj = np.empty(nb); qdj = np.empty(nb); qddj = np.empty(nb)
-    zj = np.empty(nv); zdj = np.empty(nv); zddj = np.empty(nv)
-    u = np.empty(na); ud = np.empty(na); wold = np.empty(na); wnew = np.empty(na)
-    rv = np.empty(nv); Fk = np.empty(na)
+    qj = np.empty(nb); qdj = np.empty(nb); qddj = np.empty(nb); qold = np.empty(nb); hb = np.empty(nb)
+    zj = np.empty(nv); zdj = np.empty(nv); zddj = np.empty(nv); hv = np.empty(nv); rv = np.empty(nv)
+    w = np.empty(na); wold = np.empty(na); u = np.empty(na); ud = np.empty(na)
+    Fk = np.empty(na); Fold = np.empty(na); Fmag = np.empty(na); Fscale = np.empty(na)
     for n in range(ns):
         if n == 0:
             qj[:] = qn; qdj[:] = qdn; qddj[:] = qddn
             zj[:] = zn; zdj[:] = zdn; zddj[:] = zddn
             it = 0
         else:
-            # predictor: constant acceleration
-            dt = g0 + g1
+            # Newmark history of the step (constant over the iterations)
+            for i in range(nb):
+                hb[i] = a0 * qn[i] + a2 * qdn[i] + a3 * qddn[i] + cb[i] * (a1 * qn[i] + a4 * qdn[i] + a5 * qddn[i])
+            for j in range(nv):
+                s = 0.0
+                for l in range(nv):
+                    s += Mv[j, l] * (a0 * zn[l] + a2 * zdn[l] + a3 * zddn[l]) \
+                        + Cv[j, l] * (a1 * zn[l] + a4 * zdn[l] + a5 * zddn[l])
+                hv[j] = s
+            # predictor: bridge at constant acceleration, vehicle riding on it
             for i in range(nb):
                 qj[i] = qn[i] + dt * qdn[i] + 0.5 * dt * dt * qddn[i]
                 qdj[i] = qdn[i] + dt * qddn[i]
-            for kk in range(na):
-                s = 0.0
-                for i in range(nb):
-                    s += phi[n, kk, i] * qj[i]
-                wold[kk] = s
+            _road(n, phi, dphi, u0, du0, v, qj, qdj, w, u, ud)
+            _vehicle_step(Kvinv, A, kc, cc, hv, u, ud, zn, zdn, zddn, k, rv, zj, zdj, zddj)
+            _contact_forces(A, kc, cc, Ws, zj, zdj, u, ud, Fk, Fmag)
             converged = False
             it = 0
+            growth = 0
+            step_prev = np.inf
             while it < max_iter:
                 it += 1
-                for kk in range(na):
-                    s = 0.0; sd = 0.0
-                    for i in range(nb):
-                        s += phi[n, kk, i] * qj[i]
-                        sd += phi[n, kk, i] * qdj[i] + v * dphi[n, kk, i] * qj[i]
-                    u[kk] = u0[n, kk] + s
-                    ud[kk] = du0[n, kk] + sd
-                # vehicle step with the road from the current bridge estimate
-                for j in range(nv):
-                    s = 0.0
-                    for kk in range(na):
-                        s += A[kk, j] * (kc[kk] * u[kk] + cc[kk] * ud[kk])
-                    for l in range(nv):
-                        s += Mv[j, l] * (a0 * zn[l] + a2 * zdn[l] + a3 * zddn[l]) \
-                            + Cv[j, l] * (a1 * zn[l] + a4 * zdn[l] + a5 * zddn[l])
-                    rv[j] = s
-                for j in range(nv):
-                    s = 0.0
-                    for l in range(nv):
-                        s += Kvinv[j, l] * rv[l]
-                    zj[j] = s
-                for j in range(nv):
-                    acc = a0 * (zj[j] - zn[j]) - a2 * zdn[j] - a3 * zddn[j]
-                    zdj[j] = zdn[j] + g0 * zddn[j] + g1 * acc
-                    zddj[j] = acc
-                for kk in range(na):
-                    az = 0.0; azd = 0.0
-                    for j in range(nv):
-                        az += A[kk, j] * zj[j]
-                        azd += A[kk, j] * zdj[j]
-                    Fk[kk] = kc[kk] * (az - u[kk]) + cc[kk] * (azd - ud[kk]) - Ws[kk]
-                # bridge step with those contact forces
                 for i in range(nb):
-                    s = a0 * qn[i] + a2 * qdn[i] + a3 * qddn[i] + cb[i] * (a1 * qn[i] + a4 * qdn[i] + a5 * qddn[i])
+                    qold[i] = qj[i]
+                for kk in range(na):
+                    wold[kk] = w[kk]
+                    Fold[kk] = Fk[kk]
+                # bridge step under the current contact forces
+                for i in range(nb):
+                    s = hb[i]
                     for kk in range(na):
                         s += phi[n, kk, i] * Fk[kk]
                     qj[i] = s / kb[i]
-                    acc = a0 * (qj[i] - qn[i]) - a2 * qdn[i] - a3 * qddn[i]
-                    qdj[i] = qdn[i] + g0 * qddn[i] + g1 * acc
-                    qddj[i] = acc
-                err = 0.0
+                _rates(qj, qn, qdn, qddn, k, qdj, qddj)
+                # vehicle step on the new road, and the contact forces it implies
+                _road(n, phi, dphi, u0, du0, v, qj, qdj, w, u, ud)
+                _vehicle_step(Kvinv, A, kc, cc, hv, u, ud, zn, zdn, zddn, k, rv, zj, zdj, zddj)
+                _contact_forces(A, kc, cc, Ws, zj, zdj, u, ud, Fk, Fmag)
+                if not (_finite(qj) and _finite(zj) and _finite(Fk)):
+                    return DIVERGED, n
+                # 1. Eq. (2.20) on w under the axles
+                err_w = 0.0
                 for kk in range(na):
-                    s = 0.0
-                    for i in range(nb):
-                        s += phi[n, kk, i] * qj[i]
-                    wnew[kk] = s
-                    den = max(abs(s), w_floor)
-                    err += ((s - wold[kk]) / den) ** 2
-                    wold[kk] = s
-                if np.sqrt(err) < tol:
+                    err_w += ((w[kk] - wold[kk]) / max(abs(w[kk]), w_floor)) ** 2
+                ok = np.sqrt(err_w) < tol
+                # 2. contact forces
+                for kk in range(na):
+                    Fscale[kk] = max(abs(Fk[kk]), Ws[kk])
+                    if not abs(Fk[kk] - Fold[kk]) <= tol * Fscale[kk] + _ROUNDOFF * Fmag[kk]:
+                        ok = False
+                # 3. modal state
+                dq2 = 0.0; q2 = 0.0; step = 0.0
+                for i in range(nb):
+                    d = qj[i] - qold[i]
+                    dq2 += d * d
+                    q2 += qj[i] * qj[i]
+                    step += kb[i] * d * d
+                q_ok = np.sqrt(dq2) <= tol * max(np.sqrt(q2), q_floor)
+                # 4. equilibrium of both equations at this state
+                if ok and q_ok and _equilibrium_ok(n, phi, kb, hb, qj, Kveff, A, kc, cc, hv, zj, u, ud,
+                                                   Fk, Fmag, Fscale, tol):
                     converged = True
                     break
-            if not (_finite(qj) and _finite(zj)):
-                return DIVERGED, n
+                # divergence: the change keeps growing while above the tolerance
+                step = np.sqrt(step)
+                if step > step_prev and not q_ok:
+                    growth += 1
+                    if growth >= _GROWTH_LIMIT:
+                        return DIVERGED, n
+                else:
+                    growth = 0
+                step_prev = step
             if not converged:
                 return NOT_CONVERGED, n
             qn[:] = qj; qdn[:] = qdj; qddn[:] = qddj

@@ -5,11 +5,20 @@ road (no axle on the bridge): two independent oscillators.  References:
 the exact discrete Newmark response (average acceleration: period
 elongation tan(Omega dt/2) = omega dt/2, no amplitude error) and the exact
 continuous damped response (second-order convergence).
+
+Then the iterative scheme's convergence test, against the coupled scheme (an
+exact solve of the same step equations): stiff tires, soft to moderately
+stiff vehicles, a vehicle too heavy for the iteration, and iteration counts.
 """
+import contextlib
+import dataclasses
+import warnings
+
 import numpy as np
 import pytest
 
-from bvi_lib import newmark
+import bvi_lib as bvi
+from bvi_lib import newmark, thesis
 from bvi_lib.reference import newmark_sdof_free
 
 
@@ -67,3 +76,162 @@ def test_divergence_is_reported():
                                        np.array([0.0]), phi, dphi, u0, du0, 1.0, newmark.newmark_constants(1e-3),
                                        np.zeros(2), np.zeros(2), np.zeros(2), *outs)
     assert status == newmark.DIVERGED and step == 1
+
+
+# ----------------------------------------------------------------------
+# The iterative scheme against the coupled one.  The coupled scheme solves the
+# same discrete equations (same Newmark step, same contact model) exactly at
+# every step, without iteration, so it is an independent reference: a converged
+# iterative run must reproduce it to within the iteration tolerance.
+CAR = bvi.HalfCar.thesis()
+
+
+@contextlib.contextmanager
+def _coarse_dt_allowed():
+    """The rigid-contact cases run at dt = 2e-4 s on purpose (coarse for their
+    kHz contact frequency, but the same discrete equations for both schemes):
+    silence that warning only."""
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message=r"dt = .* is coarse for the vehicle", category=UserWarning)
+        yield
+
+
+def _tires(factor):
+    return dataclasses.replace(CAR, kt1=factor * CAR.kt1, kt2=factor * CAR.kt2)
+
+
+def _bridge_residual(res):
+    """Residual of the bridge's equation of motion with the contact forces the
+    run returns (those implied by its final vehicle and bridge states),
+    ``max_n ||q'' + 2 zeta omega q' + omega^2 q - sum_k W(x_k) F_k||`` relative to
+    the peak modal load ``max_n ||sum_k |W(x_k)| max(|F_k|, Ws_k)||``."""
+    om, zeta = res.modes.omega, res.bridge.zeta
+    Ws = np.concatenate([s.Ws for s in res.systems])
+    x, on, F = res.positions, res.on_bridge, res.contact_forces
+    load = np.zeros_like(res.q); scale = np.zeros_like(res.q)
+    for kk in range(x.shape[1]):
+        m = on[:, kk]
+        W = res.modes.shapes(x[m, kk]).T                     # (n_on, n_modes)
+        load[m] += W * F[m, kk, None]
+        scale[m] += np.abs(W) * np.maximum(np.abs(F[m, kk]), Ws[kk])[:, None]
+    r = res.qdd + 2 * zeta * om * res.qd + om**2 * res.q - load
+    return np.max(np.linalg.norm(r, axis=1)) / np.max(np.linalg.norm(scale, axis=1))
+
+
+@pytest.fixture(scope="module")
+def stiff_runs():
+    """Tires 1e12 N/m (rigid) on the Chapter 3 bridge at dt = 2e-4 s.  The thesis's
+    test on the relative change of w passed here with contact forces ~280x the
+    coupled ones: kc |dw| is enormous while |dw| << |w|."""
+    bridge = thesis.chapter3_bridge()
+    veh = dataclasses.replace(CAR, kt1=1e12, kt2=1e12)
+    with _coarse_dt_allowed():
+        runs = {"coupled": bvi.simulate(bridge, veh, 30.0, dt=2e-4)}
+        for tol in (1e-2, 1e-4):
+            try:
+                runs[tol] = bvi.simulate(bridge, veh, 30.0, dt=2e-4, scheme="iterative", tol=tol)
+            except bvi.ConvergenceError as e:
+                runs[tol] = e
+    return runs
+
+
+@pytest.mark.parametrize("tol", [1e-2, 1e-4])
+def test_stiff_tires_never_silently_wrong(stiff_runs, tol):
+    """Stiff tires: the iterative scheme either raises ConvergenceError or its
+    contact forces (and body acceleration) agree with the coupled scheme's within
+    10 tol of their peaks; and the returned state satisfies the bridge's equation
+    of motion with the returned forces within tol.  Each step's force mismatch
+    is below tol; in this almost undamped stiff-contact system the per-step
+    errors add up along the run (measured 2.7 tol at tol = 1e-2, 5.7 tol at 1e-4)."""
+    res = stiff_runs[tol]
+    if isinstance(res, bvi.ConvergenceError):
+        return
+    c = stiff_runs["coupled"]
+    Fc, ac = c.contact_forces, c.vehicle_acceleration
+    assert np.max(np.abs(res.contact_forces - Fc)) < 10 * tol * np.max(np.abs(Fc))
+    assert np.max(np.abs(res.vehicle_acceleration - ac)) < 10 * tol * np.max(np.abs(ac))
+    assert _bridge_residual(res) < tol
+    assert _bridge_residual(c) < 1e-6
+
+
+VEHICLES = {
+    "quarter kv=1e5": bvi.QuarterCar(1e3, 1e5, 1e3),
+    "quarter kv=1e6": bvi.QuarterCar(1e3, 1e6, 1e3),
+    "quarter kv=1e7": bvi.QuarterCar(1e3, 1e7, 1e3),
+    "quarter 10 t kv=1e8": bvi.QuarterCar(1e4, 1e8, 1e4),
+    "half car (thesis)": CAR,
+    "half car, tires x10": _tires(10.0),
+    "half car, tires x100": _tires(100.0),
+}
+
+
+@pytest.mark.parametrize("name", list(VEHICLES))
+def test_iterative_matches_coupled_soft_to_moderately_stiff(name):
+    """Soft to moderately stiff vehicles on the settled Chapter 3 bridge: the
+    iterative scheme converges at tol = 1e-4 and its contact forces and body
+    acceleration agree with the coupled scheme's within tol of their peaks
+    (measured at most 2e-6 of the peaks)."""
+    tol = 1e-4
+    bridge = thesis.chapter3_bridge(settlement={0: 0.072})
+    veh = VEHICLES[name]
+    c = bvi.simulate(bridge, veh, 30.0, dt=2e-4)
+    i = bvi.simulate(bridge, veh, 30.0, dt=2e-4, scheme="iterative", tol=tol)
+    Fc, ac = c.contact_forces, c.vehicle_acceleration
+    assert np.max(np.abs(i.contact_forces - Fc)) < tol * np.max(np.abs(Fc))
+    assert np.max(np.abs(i.vehicle_acceleration - ac)) < tol * np.max(np.abs(ac))
+    assert _bridge_residual(i) < tol
+
+
+@pytest.mark.parametrize("max_iter, match", [(50, "did not converge"), (1000, "diverged")])
+def test_iterative_raises_when_the_vehicle_outweighs_the_bridge(max_iter, match):
+    """A 20 t mass on a rigid spring (1e13 N/m) on the 74 t Chapter 3 bridge: about
+    1 m onto the span the iteration gain (the vehicle's dynamic stiffness at the
+    contact over the bridge's under it, ~ m_v (sum_i W_i^2) for small dt) passes 1,
+    and the partitioned iteration cannot converge at any dt.  The coupled scheme
+    solves the same equations without trouble.  With the default cap the step
+    where the gain is ~1 exhausts it; with a large cap the growth is detected."""
+    bridge = thesis.chapter3_bridge()
+    veh = bvi.QuarterCar(2e4, 1e13)
+    with _coarse_dt_allowed():
+        c = bvi.simulate(bridge, veh, 30.0, dt=2e-4)
+        assert np.all(np.isfinite(c.contact_forces))
+        with pytest.raises(bvi.ConvergenceError, match=match):
+            bvi.simulate(bridge, veh, 30.0, dt=2e-4, scheme="iterative", max_iter=max_iter)
+
+
+def _coupled_sdof(mv, kv, max_iter, tol=1e-8, n=20):
+    """One bridge mode (omega^2 = 100, mode value 0.01 under the axle from the
+    first step) and a mass mv on a spring kv; returns (status, step)."""
+    phi = np.full((n, 1, 1), 0.01); dphi = np.zeros_like(phi)
+    u0 = np.zeros((n, 1)); du0 = np.zeros_like(u0)
+    outs = [np.zeros((n, 1)) for _ in range(7)]
+    return newmark.run_iterative(np.array([100.0]), np.array([0.0]), np.array([[mv]]), np.array([[0.0]]),
+                                 np.array([[kv]]), np.array([[1.0]]), np.array([kv]), np.array([0.0]),
+                                 np.array([0.0]), phi, dphi, u0, du0, 1.0, newmark.newmark_constants(1e-3),
+                                 np.zeros(2), np.array([1.0, 0.0]), np.zeros(2), tol, 1e-12, max_iter,
+                                 *outs, np.zeros(n, dtype=np.int64))
+
+
+def test_kernel_reports_divergence_early():
+    """Iteration gain 20 (the exact gain of this model, kv m a0 / (kv + m a0) phi^2 / kb):
+    DIVERGED at the first step within 10 iterations, while the iterate is still
+    finite (20^10 ~ 1e13), i.e. from the growth of the change, not an overflow."""
+    assert _coupled_sdof(1e6, 1e12, max_iter=10) == (newmark.DIVERGED, 1)
+
+
+def test_kernel_slow_convergence_is_not_called_divergence():
+    """Gain 0.96: convergent but too slow for tol = 1e-8 within 50 iterations
+    (needs ~450): NOT_CONVERGED, not DIVERGED; gain 2e-5 converges."""
+    assert _coupled_sdof(1e4, 1e12, max_iter=50) == (newmark.NOT_CONVERGED, 1)
+    assert _coupled_sdof(1.0, 1e6, max_iter=50) == (newmark.OK, 20)
+
+
+def test_thesis_half_car_iterations_stay_few():
+    """The thesis case (settled Chapter 3 bridge, 30 m/s, dt = 1e-4 s, tol = 1 %):
+    the extra tests cost almost nothing, ~1 iteration per step as with Eq. (2.20)
+    alone (mean 1.0000 before, 1.0004 after; at most 2)."""
+    bridge = thesis.chapter3_bridge(settlement={0: 0.072})
+    res = bvi.simulate(bridge, CAR, 30.0, dt=1e-4, scheme="iterative")
+    it = res.iterations[1:]
+    assert it.mean() < 1.01
+    assert it.max() <= 2
