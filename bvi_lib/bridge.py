@@ -33,11 +33,27 @@ from typing import Mapping
 
 import numpy as np
 
-from .checks import check_number
+import warnings
+
+from .checks import check_bool, check_instance, check_int, check_number, check_real
 
 #: Gravitational acceleration used throughout (m/s^2).  The thesis never
 #: states its value; 9.81 is the conventional engineering choice.
 G = 9.81
+
+#: Angular distortion (settlement / adjacent span) beyond which a warning is
+#: given: AASHTO LRFD (10.5.2.2) tolerates 0.004 for continuous spans and
+#: 0.008 for simple spans.  Beyond :data:`MAX_DISTORTION` the small-deflection
+#: beam theory of the model no longer applies and the value is refused.
+DISTORTION_LIMIT = {True: 0.004, False: 0.008}
+MAX_DISTORTION = 0.05
+
+#: Fraction of the buckling load above which a warning is given (the
+#: amplification 1/(1 - P/P_cr) of the camber exceeds 10).
+NEAR_BUCKLING = 0.9
+
+#: Longest span accepted (m); the longest concrete girder spans are ~300 m.
+MAX_SPAN = 1000.0
 
 
 @dataclass(frozen=True)
@@ -61,21 +77,21 @@ class Prestress:
     e: float | None = None
 
     def __post_init__(self):
-        P = float(self.P)
-        if not np.isfinite(P):
-            raise ValueError(f"P must be finite, got {self.P!r}")
+        P = check_real("P [N] (compression positive)", self.P)
+        if self.Mo is not None:
+            check_real("Mo [N m]", self.Mo)
+        if self.e is not None:
+            e = check_real("e [m]", self.e)
+            if abs(e) > 10.0:
+                raise ValueError(f"e [m] (tendon eccentricity) must satisfy |e| <= 10 m, got {self.e!r}")
         if self.Mo is not None and self.e is not None:
             if not np.isclose(float(self.Mo), P * float(self.e), rtol=1e-9, atol=1e-9):
                 raise ValueError("give either Mo or e (Mo = P*e), not two inconsistent values")
         if self.e is not None:
             e = float(self.e)
-            if not np.isfinite(e):
-                raise ValueError(f"e must be finite, got {self.e!r}")
             object.__setattr__(self, "e", e)
             object.__setattr__(self, "Mo", P * e)
         Mo = 0.0 if self.Mo is None else float(self.Mo)
-        if not np.isfinite(Mo):
-            raise ValueError(f"Mo must be finite, got {self.Mo!r}")
         object.__setattr__(self, "P", P)
         object.__setattr__(self, "Mo", Mo)
         if self.e is None and P != 0.0:
@@ -86,8 +102,10 @@ class Prestress:
 
         Used for the thesis's "percentage of practical prestress" studies
         (Sections 2.4.3.2-2.4.3.3): scaling the force at constant eccentricity
-        scales ``Mo`` at the same rate.
+        scales ``Mo`` at the same rate.  Both factors must be finite and >= 0.
         """
+        force = check_number("force (factor on P)", force, positive=False)
+        eccentricity = check_number("eccentricity (factor on e)", eccentricity, positive=False)
         P = self.P * force
         if self.P != 0.0:
             return Prestress(P=P, Mo=self.Mo * force * eccentricity)
@@ -155,39 +173,30 @@ class Bridge:
     continuous: bool = True
 
     def __post_init__(self):
-        spans = np.atleast_1d(np.asarray(self.spans, dtype=float))
-        if spans.ndim != 1 or spans.size == 0:
+        raw = self.spans
+        if isinstance(raw, (str, bytes, dict)) or raw is None:
+            raise TypeError(f"spans must be a sequence of span lengths in m, got {raw!r:.60}")
+        raw = list(raw) if np.ndim(raw) else [raw]
+        if not raw:
             raise ValueError("spans must be a non-empty sequence of span lengths in m")
-        for i, s in enumerate(spans):
-            check_number(f"spans[{i}]", s)
-        object.__setattr__(self, "spans", tuple(float(s) for s in spans))
-        object.__setattr__(self, "EI", check_number("EI", self.EI))
-        object.__setattr__(self, "m", check_number("m", self.m))
-        zeta = float(self.zeta)
-        if not (0.0 <= zeta < 1.0):
-            raise ValueError(f"zeta must satisfy 0 <= zeta < 1, got {self.zeta!r}")
+        spans = [check_real(f"spans[{i}] [m]", s, 0.0, MAX_SPAN, lo_open=True) for i, s in enumerate(raw)]
+        if len(spans) > 20:
+            raise ValueError(f"spans: at most 20 spans are supported, got {len(spans)}")
+        object.__setattr__(self, "spans", tuple(spans))
+        object.__setattr__(self, "EI", check_number("EI [N m^2]", self.EI))
+        object.__setattr__(self, "m", check_number("m [kg/m]", self.m))
+        zeta = check_real("zeta", self.zeta, 0.0, 1.0, hi_open=True)
+        if zeta > 0.2:
+            warnings.warn(f"zeta = {zeta:g} is far above the 0.01-0.05 of bridges", UserWarning, stacklevel=3)
         object.__setattr__(self, "zeta", zeta)
         ps = self.prestress
         if ps is None:
             ps = Prestress()
-        if not isinstance(ps, Prestress):
-            raise ValueError("prestress must be a bvi_lib.Prestress (or None)")
+        check_instance("prestress", ps, Prestress, "(bvi_lib.Prestress, or None)")
         object.__setattr__(self, "prestress", ps)
-        settle = {} if self.settlement is None else dict(self.settlement)
-        n_sup = len(spans) + 1
-        clean = {}
-        for k, v in settle.items():
-            if int(k) != k or not (0 <= int(k) < n_sup):
-                raise ValueError(
-                    f"settlement on support {k!r}: supports are numbered 0..{n_sup - 1}"
-                )
-            v = float(v)
-            if not np.isfinite(v):
-                raise ValueError(f"settlement of support {k} must be finite, got {v!r}")
-            clean[int(k)] = v
-        object.__setattr__(self, "settlement", clean)
-        object.__setattr__(self, "gravity", bool(self.gravity))
-        object.__setattr__(self, "continuous", bool(self.continuous))
+        object.__setattr__(self, "gravity", check_bool("gravity", self.gravity))
+        object.__setattr__(self, "continuous", check_bool("continuous", self.continuous))
+        object.__setattr__(self, "settlement", self._checked_settlement(spans))
         if ps.P > 0.0:
             P_cr = self.buckling_load
             if ps.P >= P_cr:
@@ -195,6 +204,38 @@ class Bridge:
                     f"prestress P = {ps.P:.6g} N is at or beyond the buckling load "
                     f"P_cr = {P_cr:.6g} N of this bridge; P must satisfy P < P_cr"
                 )
+            if ps.P > NEAR_BUCKLING * P_cr:
+                warnings.warn(f"prestress P = {ps.P:.6g} N is {100 * ps.P / P_cr:.4g} % of the buckling load "
+                              f"P_cr = {P_cr:.6g} N: deflections are amplified {1 / (1 - ps.P / P_cr):.3g}x",
+                              UserWarning, stacklevel=3)
+
+    def _checked_settlement(self, spans) -> dict:
+        """Settlements by support number, checked against the support count and the
+        angular-distortion limits (warning beyond the code limit, error beyond
+        :data:`MAX_DISTORTION`)."""
+        raw = self.settlement
+        if raw is None:
+            return {}
+        if not isinstance(raw, Mapping):
+            raise TypeError(f"settlement must be a mapping {{support number: metres downward}}, got {raw!r:.60}")
+        n_sup = len(spans) + 1
+        clean = {}
+        for k, v in raw.items():
+            k = check_int("settlement support number", k, 0, n_sup - 1)
+            clean[k] = check_real(f"settlement of support {k} [m]", v)
+        for k, v in clean.items():
+            adjacent = [spans[i] for i in (k - 1, k) if 0 <= i < len(spans)]
+            distortion = abs(v) / min(adjacent)
+            if distortion > MAX_DISTORTION:
+                raise ValueError(f"settlement of support {k} [m] must satisfy |s| <= {MAX_DISTORTION:g} x the "
+                                 f"adjacent span ({MAX_DISTORTION * min(adjacent):.3g} m) for the beam model; "
+                                 f"got {v!r}")
+            limit = DISTORTION_LIMIT[self.continuous]
+            if distortion > limit * (1 + 1e-9):
+                warnings.warn(f"settlement of support {k}: angular distortion {distortion:.4g} exceeds the "
+                              f"AASHTO limit {limit:g} for {'continuous' if self.continuous else 'simple'} spans",
+                              UserWarning, stacklevel=4)
+        return clean
 
     # --- geometry -----------------------------------------------------------
     @property

@@ -25,11 +25,14 @@ from __future__ import annotations
 
 import numpy as np
 
+from .checks import check_array, check_choice, check_number, check_positions, check_real
+
 
 def static_response(res, x, static: str = "modal") -> np.ndarray:
     """Quasi-static displacement at x under the static axle loads at their
     positions of each step, shape (n_steps, n_x) (m, up +)."""
-    x = np.atleast_1d(np.asarray(x, dtype=float))
+    x = check_positions("x", x, 0.0, res.bridge.length)
+    check_choice("static", static, ("modal", "exact"))
     pos, on = res.positions, res.on_bridge
     loads = -np.broadcast_to(np.concatenate([s.Ws for s in res.systems]), pos.shape)  # downward
     out = np.zeros((res.n_steps, x.size))
@@ -63,7 +66,8 @@ def impact_factor(res, x, static: str = "modal") -> np.ndarray:
     static : {"modal", "exact"}
     """
     scalar = np.ndim(x) == 0
-    xa = np.atleast_1d(np.asarray(x, dtype=float))
+    xa = check_positions("x", x, 0.0, res.bridge.length)
+    check_choice("static", static, ("modal", "exact"))
     Dd = np.max(-res.bridge_displacement(xa), axis=0)
     Ds = np.max(-static_response(res, xa, static), axis=0)
     if np.any(Ds <= 0):
@@ -75,9 +79,9 @@ def impact_factor(res, x, static: str = "modal") -> np.ndarray:
 
 def rms(a) -> float:
     """Root mean square (Eq. 3.24): sqrt(mean(a^2)) over the record."""
-    a = np.asarray(a, dtype=float)
+    a = check_array("a", a)
     if a.size == 0:
-        raise ValueError("empty record")
+        raise ValueError("a: empty record")
     return float(np.sqrt(np.mean(a * a)))
 
 
@@ -89,10 +93,11 @@ def amplitude_spectrum(a, dt: float):
     f : ndarray, shape (N//2 + 1,)  Hz
     A : ndarray, shape (N//2 + 1,)  units of `a`
     """
-    a = np.asarray(a, dtype=float)
+    a = check_array("a", a)
+    dt = check_number("dt [s]", dt)
     N = a.size
-    if N < 2 or dt <= 0:
-        raise ValueError("need at least 2 samples and dt > 0")
+    if N < 2:
+        raise ValueError(f"a must hold at least 2 samples, got {N}")
     X = np.fft.rfft(a)
     A = 2.0 * np.abs(X) / N
     A[0] /= 2.0
@@ -103,6 +108,13 @@ def amplitude_spectrum(a, dt: float):
 
 def spectral_peak(f, A, fmin: float = 0.0, fmax: float = np.inf):
     """Largest spectral value in ``fmin < f <= fmax``: (frequency, amplitude)."""
+    f, A = check_array("f", f), check_array("A", A)
+    if f.shape != A.shape:
+        raise ValueError(f"f and A must have the same length, got {f.size} and {A.size}")
+    fmin = check_real("fmin [Hz]", fmin, lo=0.0)
+    fmax = float(fmax) if fmax == np.inf else check_real("fmax [Hz]", fmax, lo=0.0)
+    if not fmax > fmin:
+        raise ValueError(f"fmax must be > fmin, got fmin = {fmin:g}, fmax = {fmax:g} Hz")
     m = (f > fmin) & (f <= fmax)
     if not np.any(m):
         raise ValueError(f"no spectral line in ({fmin}, {fmax}] Hz")
@@ -112,5 +124,7 @@ def spectral_peak(f, A, fmin: float = 0.0, fmax: float = np.inf):
 
 def extremes(a) -> dict:
     """{'min', 'max', 'rms'} of a record (Table 3.2 style)."""
-    a = np.asarray(a, dtype=float)
+    a = check_array("a", a)
+    if a.size == 0:
+        raise ValueError("a: empty record")
     return {"min": float(np.min(a)), "max": float(np.max(a)), "rms": rms(a)}

@@ -27,6 +27,7 @@ import scipy.sparse.linalg as spla
 
 from . import fe
 from .admissible import admissible_functions
+from .checks import check_choice, check_instance, check_int, check_positions
 
 #: Default number of Zhou admissible functions per segment.  Chosen so that
 #: the "present study" columns of Table 2.2 are reproduced; see
@@ -108,11 +109,11 @@ class ModalBasis:
         -------
         ndarray, shape (n_modes, n_x)  (or a list of them)
         """
-        x = np.atleast_1d(np.asarray(x, dtype=float))
         L = self.bridge.length
-        if np.any((x < -1e-9 * L) | (x > L * (1 + 1e-9))):
-            raise ValueError(f"x must lie on the bridge, 0 <= x <= {L}")
+        x = check_positions("x", x, -1e-9 * L, L * (1 + 1e-9))
         ders = derivative if isinstance(derivative, tuple) else (derivative,)
+        for d in ders:
+            check_choice("derivative", d, (0, 1, 2))
         out = [np.zeros((self.n_modes, x.size)) for _ in ders]
         nseg = len(self._segments)
         for s, seg in enumerate(self._segments):
@@ -251,19 +252,16 @@ def modal_analysis(bridge, n_modes: int = 10, method: str = "ritz",
     -------
     ModalBasis
     """
-    n_modes = int(n_modes)
-    if n_modes < 1:
-        raise ValueError(f"n_modes must be >= 1, got {n_modes}")
+    from .bridge import Bridge
+
+    check_instance("bridge", bridge, Bridge, "(bvi_lib.Bridge)")
+    n_modes = check_int("n_modes", n_modes, 1, 400)
+    check_choice("method", method, ("ritz", "fe"))
     if method == "ritz":
-        nf = DEFAULT_RITZ_FUNCTIONS if n_functions is None else int(n_functions)
-        if nf < 1:
-            raise ValueError(f"n_functions must be >= 1, got {n_functions!r}")
+        nf = DEFAULT_RITZ_FUNCTIONS if n_functions is None else check_int("n_functions", n_functions, 1, 400)
         segs = [_ritz_segment(bridge, s, n_modes, nf) for s in bridge.segments]
-    elif method == "fe":
-        nf = fe.DEFAULT_ELEMENTS_PER_SPAN if n_functions is None else int(n_functions)
-        if nf < 1:
-            raise ValueError(f"n_functions (elements per span) must be >= 1, got {n_functions!r}")
-        segs = [_fe_segment(bridge, s, n_modes, nf) for s in bridge.segments]
     else:
-        raise ValueError(f"method must be 'ritz' or 'fe', got {method!r}")
+        nf = fe.DEFAULT_ELEMENTS_PER_SPAN if n_functions is None else \
+            check_int("n_functions (elements per span)", n_functions, 1, 5000)
+        segs = [_fe_segment(bridge, s, n_modes, nf) for s in bridge.segments]
     return ModalBasis(bridge, method, segs, n_modes, nf)

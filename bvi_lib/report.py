@@ -23,7 +23,7 @@ REPORT_ENV = "BVI_REPORT_FILE"
 
 
 def compare(source: str, item: str, thesis: float, reproduced: float,
-            tolerance: float, note: str = "", quiet: bool = False) -> dict:
+            tolerance: float, note: str = "", quiet: bool = False, seeds=None) -> dict:
     """Compare one thesis number with its reproduction and record it.
 
     Parameters
@@ -39,15 +39,25 @@ def compare(source: str, item: str, thesis: float, reproduced: float,
         Why, where the item is not within tolerance (or any remark).
     quiet : bool
         Do not print.
+    seeds : sequence of int, optional
+        The random seeds behind a Monte Carlo number (recorded in the item).
 
     Returns
     -------
     dict with keys source, item, thesis, reproduced, tolerance, within,
-    rel_error, note.
+    rel_error, note (and seeds, when given).
     """
-    thesis, reproduced, tolerance = float(thesis), float(reproduced), float(tolerance)
-    if not (tolerance >= 0 and math.isfinite(tolerance)):
-        raise ValueError(f"tolerance must be a finite relative tolerance >= 0, got {tolerance!r}")
+    from .checks import check_int, check_number, check_real
+
+    for name, v in (("source", source), ("item", item), ("note", note)):
+        if not isinstance(v, str):
+            raise TypeError(f"{name} must be a str, got {type(v).__name__} {v!r:.40}")
+    thesis = check_real("thesis", thesis)
+    tolerance = check_number("tolerance (relative)", tolerance, positive=False)
+    try:
+        reproduced = float(reproduced)
+    except (TypeError, ValueError):
+        raise TypeError(f"reproduced must be a number, got {type(reproduced).__name__} {reproduced!r:.40}") from None
     if not math.isfinite(reproduced):
         within, rel = False, math.inf
     else:
@@ -56,6 +66,8 @@ def compare(source: str, item: str, thesis: float, reproduced: float,
         within = diff <= tolerance * abs(thesis)
     entry = {"source": source, "item": item, "thesis": thesis, "reproduced": reproduced,
              "tolerance": tolerance, "within": bool(within), "rel_error": rel, "note": note}
+    if seeds is not None:
+        entry["seeds"] = [check_int("seeds[]", s, 0) for s in seeds]
     path = os.environ.get(REPORT_ENV)
     if path:
         with open(path, "a", encoding="utf-8") as fh:

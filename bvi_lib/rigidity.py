@@ -19,7 +19,7 @@ is reproduced; pass the real area for a dimensionally consistent estimate.
 """
 from __future__ import annotations
 
-import numpy as np
+from .checks import check_number
 
 
 def effective_rigidity(EI_g: float, N: float, fc: float, area: float = 1.0) -> float:
@@ -41,9 +41,8 @@ def effective_rigidity(EI_g: float, N: float, fc: float, area: float = 1.0) -> f
     -------
     float
     """
-    for name, v in (("EI_g", EI_g), ("fc", fc), ("area", area)):
-        if not np.isfinite(v) or v <= 0:
-            raise ValueError(f"{name} must be a positive finite number, got {v!r}")
-    if not np.isfinite(N) or N < 0:
-        raise ValueError(f"N (axial prestress force, compression positive) must be >= 0, got {N!r}")
+    EI_g, fc, area = (check_number(n, v) for n, v in (("EI_g [N m^2]", EI_g), ("fc [Pa]", fc), ("area [m^2]", area)))
+    N = check_number("N [N] (axial prestress force, compression positive)", N, positive=False)
+    if fc < 1e6:
+        raise ValueError(f"fc [Pa] must be a concrete strength in Pa (>= 1e6, typically 2e7-1e8), got {fc!r}")
     return float((1.0 + 1.75 * N / (area * fc)) * EI_g)

@@ -415,9 +415,12 @@ def simulate(bridge, vehicles, speed: float = 20.0, dt: float = 1e-4, n_modes: i
     t_extra : float
         Free-vibration time after the last axle leaves (s).
     tol, max_iter
-        Iterative scheme: tolerance of Eq. (2.20) (default 1 %) and the
-        iteration cap.  The relative change is taken against
-        ``max(|w|, 1e-9 m)``.
+        Iterative scheme: relative tolerance (default 1 %) and the iteration
+        cap.  A step is accepted when the changes of the deflection under the
+        wheels (Eq. 2.20, against ``max(|w|, 1e-9 m)``), of the contact forces
+        (against ``max(|F|, static axle load)``) and of the modal state, and
+        the equilibrium residual, are all within ``tol``
+        (:func:`bvi_lib.newmark.run_iterative`).
     initial : {"exact", "modal", "none"}
         Initial deflection the vehicle rides on: exact beam theory, the
         thesis's truncated modal sum (Eqs. 2.10, 3.11, 4.10), or none (to
@@ -550,12 +553,15 @@ def simulate(bridge, vehicles, speed: float = 20.0, dt: float = 1e-4, n_modes: i
         status, step = newmark.run_iterative(*args, float(tol), 1e-9, int(max_iter), out["q"],
                                              out["qd"], out["qdd"], out["Z"], out["Zd"],
                                              out["Zdd"], out["F"], iters)
+    hint = "; the coupled scheme solves the same equations without iterating: use scheme='coupled'"
     if status == newmark.DIVERGED:
-        raise ConvergenceError(f"the simulation diverged at t = {t[step]:.6g} s (step {step})")
+        raise ConvergenceError(f"the simulation diverged at t = {t[step]:.6g} s (step {step})"
+                               + (" (the vehicle-bridge iteration)" + hint if scheme == "iterative" else ""))
     if status == newmark.NOT_CONVERGED:
         raise ConvergenceError(
             f"the iterative scheme did not converge to tol = {tol:g} within {max_iter} iterations "
-            f"at t = {t[step]:.6g} s (step {step}); reduce dt or raise max_iter")
+            f"at t = {t[step]:.6g} s (step {step}): contact forces, bridge state and equilibrium must all "
+            f"settle; reduce dt or raise max_iter, or (stiff tires, a vehicle heavy against the bridge)" + hint)
     return SimulationResult(time=t, speed=speed, dt=dt, bridge=bridge, modes=modes,
                             vehicles=vlist, systems=systems, axle_offsets=offsets,
                             axle_vehicle=owner, dof_offsets=dof_off, q=out["q"], qd=out["qd"],

@@ -43,7 +43,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .bridge import G
+from .bridge import G, Bridge
+from .checks import check_array, check_instance, check_int, check_number, check_positions
 
 _N_SERIES = 14
 _Z_SERIES = 0.5
@@ -305,11 +306,8 @@ def _exact(bridge, x, q=0.0, loads=(), Mo=0.0, settle=True, derivative=0):
 
 
 def _check_x(bridge, x):
-    x = np.atleast_1d(np.asarray(x, dtype=float))
-    L = bridge.length
-    if np.any((x < 0) | (x > L)):
-        raise ValueError(f"x must lie on the bridge, 0 <= x <= {L} m")
-    return x
+    check_instance("bridge", bridge, Bridge, "(bvi_lib.Bridge)")
+    return check_positions("x", x, 0.0, bridge.length)
 
 
 def _modal(modes, x, rhs):
@@ -318,6 +316,9 @@ def _modal(modes, x, rhs):
 
 
 def _check_modes(bridge, modes):
+    from .modal import ModalBasis
+
+    check_instance("modes", modes, ModalBasis, "(from bvi_lib.modal_analysis)")
     if modes.bridge != bridge:
         raise ValueError("modes were computed for a different bridge")
 
@@ -413,10 +414,10 @@ def static_deflection(bridge, x, load_positions, loads, modes=None) -> np.ndarra
     ndarray, shape (n_x,)
     """
     x = _check_x(bridge, x)
-    pos = np.atleast_1d(np.asarray(load_positions, dtype=float))
-    F = np.atleast_1d(np.asarray(loads, dtype=float))
+    pos = check_array("load_positions", load_positions)
+    F = check_array("loads", loads)
     if pos.shape != F.shape:
-        raise ValueError("load_positions and loads must have the same length")
+        raise ValueError(f"load_positions and loads must have the same length, got {pos.size} and {F.size}")
     on = (pos >= 0) & (pos <= bridge.length)
     pos, F = pos[on], F[on]
     if modes is None:
@@ -441,9 +442,10 @@ def settlement_membrane_tension(bridge, EA: float, n_points: int = 20001) -> flo
     EA : float
         Axial rigidity (N), > 0.
     """
-    if not np.isfinite(EA) or EA <= 0:
-        raise ValueError(f"EA must be a positive finite number, got {EA!r}")
-    x = np.linspace(0.0, bridge.length, int(n_points))
+    check_instance("bridge", bridge, Bridge, "(bvi_lib.Bridge)")
+    EA = check_number("EA [N]", EA)
+    n_points = check_int("n_points", n_points, 101, 10**7)
+    x = np.linspace(0.0, bridge.length, n_points)
     b = bridge.with_(prestress=None)
     slope = _exact(b, x, derivative=1)
     return float(EA / (2.0 * bridge.length) * np.trapezoid(slope**2, x))

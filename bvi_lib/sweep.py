@@ -33,6 +33,15 @@ def sweep(func, grid: dict, progress: bool | None = None, desc: str = "") -> lis
     list of dict
         One per combination: the parameters plus ``"result"``.
     """
+    if not callable(func):
+        raise TypeError(f"func must be callable, got {type(func).__name__}")
+    if not isinstance(grid, dict):
+        raise TypeError(f"grid must be a dict {{name: sequence of values}}, got {type(grid).__name__}")
+    for k, v in grid.items():
+        if isinstance(v, (str, bytes)) or not hasattr(v, "__iter__"):
+            raise TypeError(f"grid[{k!r}] must be a sequence of values, got {v!r:.40}")
+    if progress is not None and not isinstance(progress, bool):
+        raise TypeError(f"progress must be True, False or None, got {progress!r}")
     names = list(grid)
     combos = list(itertools.product(*(list(grid[n]) for n in names)))
     show = (not _quiet()) if progress is None else progress

@@ -24,6 +24,8 @@ def read_table(name: str) -> list:
     name : str
         File stem, e.g. ``"table_2_2_frequencies"``.
     """
+    if not isinstance(name, str) or "/" in name or "\\" in name:
+        raise TypeError(f"name must be a table's file stem (a str without '/'), got {name!r}")
     path = DATA_DIR / f"{name}.csv"
     if not path.exists():
         known = sorted(p.stem for p in DATA_DIR.glob("*.csv"))

@@ -31,6 +31,7 @@ from __future__ import annotations
 import numpy as np
 
 from .bridge import Bridge, Prestress
+from .checks import check_bool, check_int, check_real
 from .modal import modal_analysis
 from .rigidity import effective_rigidity
 from .statics import settlement_membrane_tension
@@ -59,7 +60,7 @@ def table_2_1_bridge(n_spans: int = 2, force: float = 1.0, eccentricity: float =
     `force` and `eccentricity` scale P and e (Sections 2.4.3.2-2.4.3.3).
     """
     ps = Prestress(P=P_T21, Mo=MO_T21).scaled(force, eccentricity)
-    return Bridge(spans=[18.0] * int(n_spans), EI=E_T21 * I_T21, m=RHO_T21 * A_T21,
+    return Bridge(spans=[18.0] * check_int("n_spans", n_spans, 1, 20), EI=E_T21 * I_T21, m=RHO_T21 * A_T21,
                   zeta=zeta, prestress=ps, **kw)
 
 
@@ -93,7 +94,8 @@ def chapter4_bridge(prestress_pct: float = 100.0, effective: bool = True, **kw) 
     ``effective=True`` uses EI_e of Eq. (4.17) at that prestress
     (thesis convention for N/f'c, see :mod:`bvi_lib.rigidity`).
     """
-    frac = float(prestress_pct) / 100.0
+    frac = check_real("prestress_pct [% of practical]", prestress_pct, 0.0, 200.0) / 100.0
+    effective = check_bool("effective", effective)
     P = P_CH4 * frac
     EI = effective_rigidity(EI_G_CH4, P, FC_CH4) if effective else EI_G_CH4
     kw.setdefault("gravity", True)
@@ -376,7 +378,8 @@ def table_4_2_quarter_car(case: int):
     """Quarter vehicle of Table 4.2 (mass and stiffness only, no damper)."""
     from .vehicles import QuarterCar
 
-    rows = [r for r in read_table("table_4_2_quarter_cars") if r["case"] == int(case)]
+    case = check_int("case (Table 4.2)", case, 1, 8)
+    rows = [r for r in read_table("table_4_2_quarter_cars") if r["case"] == case]
     if not rows:
         raise ValueError(f"Table 4.2 has cases 1-8, got {case!r}")
     return QuarterCar(mv=float(rows[0]["mv_kg"]), kv=float(rows[0]["kv_N_per_m"]), cv=0.0)

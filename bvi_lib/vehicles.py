@@ -92,7 +92,7 @@ class MovingForce:
     P: float
 
     def __post_init__(self):
-        object.__setattr__(self, "P", check_number("P", self.P))
+        object.__setattr__(self, "P", check_number("P [N] (downward force)", self.P))
 
     def system(self) -> VehicleSystem:
         z = np.zeros((0, 0))
@@ -111,8 +111,8 @@ class QuarterCar:
     cv: float = 0.0
 
     def __post_init__(self):
-        object.__setattr__(self, "mv", check_number("mv", self.mv))
-        object.__setattr__(self, "kv", check_number("kv", self.kv))
+        object.__setattr__(self, "mv", check_number("mv [kg]", self.mv))
+        object.__setattr__(self, "kv", check_number("kv [N/m]", self.kv))
         object.__setattr__(self, "cv", check_number("cv", self.cv, positive=False))
 
     @property
@@ -248,10 +248,14 @@ def as_systems(vehicles) -> list:
     else:
         vs = [vehicles]
     if not vs:
-        raise ValueError("at least one vehicle is needed")
+        raise ValueError("vehicles: at least one vehicle is needed")
     out = []
-    for v in vs:
-        if not hasattr(v, "system"):
-            raise ValueError(f"not a vehicle: {v!r} (use MovingForce, QuarterCar, HalfCar, RigidBar)")
+    for i, v in enumerate(vs):
+        if isinstance(v, type):
+            raise TypeError(f"vehicles[{i}]: got the class {v.__name__}, not a vehicle; create one, "
+                            f"e.g. {v.__name__}(...) or HalfCar.thesis()")
+        if not callable(getattr(v, "system", None)):
+            raise TypeError(f"vehicles[{i}] is not a vehicle: {v!r:.60} "
+                            "(use MovingForce, QuarterCar, HalfCar, RigidBar)")
         out.append(v.system())
     return out

@@ -33,29 +33,15 @@ def test_supports_and_segments():
     assert [s.support_ids for s in h.segments] == [(0, 1), (1, 2), (2, 3)]
 
 
-@pytest.mark.parametrize("kw, match", [
-    (dict(spans=[18.0, -1.0]), r"spans\[1\]"),
-    (dict(spans=[]), "spans"),
-    (dict(EI=0.0), "EI"),
-    (dict(EI=np.nan), "EI"),
-    (dict(m=-2052.0), "m must"),
-    (dict(zeta=1.0), "zeta"),
-    (dict(settlement={3: 0.01}), r"support 3.*0\.\.2"),
-    (dict(settlement={-1: 0.01}), "support -1"),
-    (dict(prestress="3113 kN"), "Prestress"),
-])
-def test_bad_input_names_the_parameter(kw, match):
-    args = dict(spans=[18.0, 18.0], EI=EI_T21, m=M_T21)
-    args.update(kw)
-    with pytest.raises(ValueError, match=match):
-        bvi.Bridge(**args)
+# Bad input: see tests/test_bad_input.py (one table for the whole public API).
 
 
 def test_prestress_at_buckling_is_rejected():
     """P_cr of two equal continuous spans is pi^2 EI / L^2 (each span buckles
     as a pinned column, the interior support sitting on a node)."""
     P_cr = np.pi**2 * EI_T21 / 18.0**2
-    bvi.Bridge(spans=[18.0, 18.0], EI=EI_T21, m=M_T21, prestress=bvi.Prestress(P=0.99 * P_cr))
+    with pytest.warns(UserWarning, match="buckling load"):          # legal, but amplified 100x
+        bvi.Bridge(spans=[18.0, 18.0], EI=EI_T21, m=M_T21, prestress=bvi.Prestress(P=0.99 * P_cr))
     with pytest.raises(ValueError, match="buckling"):
         bvi.Bridge(spans=[18.0, 18.0], EI=EI_T21, m=M_T21, prestress=bvi.Prestress(P=1.001 * P_cr))
 

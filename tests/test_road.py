@@ -61,3 +61,56 @@ def test_fast_interpolant_matches_the_exact_sum():
     scale = np.abs(r(x)).max()
     np.testing.assert_allclose(r.fast(x), r(x), atol=1e-6 * scale)
     np.testing.assert_allclose(r.fast(x, 1), r(x, 1), atol=1e-4 * np.abs(r(x, 1)).max())
+
+
+def test_seedless_and_shared_generator_roads_are_different_roads():
+    """Identity follows the realization: two seedless profiles, or two drawn from one shared
+    Generator, differ -- and a ModalBasis shared by their runs must not serve one's table to
+    the other (before, both compared equal and the second run returned the first's results)."""
+    from bvi_lib import thesis
+
+    bridge = thesis.chapter3_bridge()
+    modes = bvi.modal_analysis(bridge, 6, n_functions=12)
+    car = bvi.QuarterCar(1000.0, 4e5, 1e3)
+    g = np.random.default_rng(7)
+    pairs = [(bvi.RoadProfile("B", 36.0, seed=None), bvi.RoadProfile("B", 36.0, seed=None)),
+             (bvi.RoadProfile("B", 36.0, seed=g), bvi.RoadProfile("B", 36.0, seed=g))]
+    for r1, r2 in pairs:
+        assert r1 != r2 and r1.fingerprint != r2.fingerprint and r1.seed != r2.seed
+        a1 = bvi.simulate(bridge, car, 20.0, dt=1e-3, modes=modes, road=r1).vehicle_acceleration
+        a2 = bvi.simulate(bridge, car, 20.0, dt=1e-3, modes=modes, road=r2).vehicle_acceleration
+        assert np.abs(a1 - a2).max() > 1e-3 * np.abs(a1).max()
+        # the recorded seed repeats the road exactly
+        again = bvi.RoadProfile("B", 36.0, seed=r1.seed)
+        assert again == r1 and hash(again) == hash(r1)
+        x = np.linspace(0, 36, 101)
+        np.testing.assert_array_equal(again(x), r1(x))
+    assert pairs[0][0].seed_source == "drawn from entropy" and pairs[1][0].seed_source == "drawn from a Generator"
+
+
+def test_equal_arguments_equal_roads_and_results_record_the_road():
+    from bvi_lib import thesis
+
+    r = bvi.RoadProfile("A", 36.0, seed=3)
+    assert r == bvi.RoadProfile("A", 36.0, seed=3) and r != bvi.RoadProfile("A", 36.0, seed=4)
+    assert r != bvi.RoadProfile("A", 36.0, seed=3, taper=2.0)
+    res = bvi.simulate(thesis.chapter3_bridge(), bvi.QuarterCar(1000.0, 4e5, 1e3), 20.0, dt=1e-3, n_modes=4,
+                       road=r)
+    assert res.road is r and res.inputs["road"]["seed"] == 3 and res.inputs["method"] == "ritz"
+    assert res.inputs["speed"] == 20.0 and res.inputs["dt"] == 1e-3 and res.inputs["scheme"] == "coupled"
+    letter = bvi.simulate(thesis.chapter3_bridge(), bvi.QuarterCar(1000.0, 4e5, 1e3), 20.0, dt=1e-3, n_modes=4,
+                          road="B")
+    assert letter.road.road_class == "B" and letter.road.seed == 0
+
+
+def test_callable_road_sampled_on_the_bridge_only():
+    """A road defined only on [0, L] (sqrt(x)) is accepted: slopes are one-sided at the ends."""
+    from bvi_lib import thesis
+
+    seen = []
+
+    def r(x):
+        seen.append((x.min(), x.max()))
+        return 1e-3 * np.sqrt(x)
+    bvi.simulate(thesis.chapter3_bridge(), bvi.QuarterCar(1000.0, 4e5, 1e3), 20.0, dt=1e-3, n_modes=4, road=r)
+    assert min(s[0] for s in seen) >= 0.0 and max(s[1] for s in seen) <= 36.0

@@ -57,7 +57,7 @@ def test_non_positive_parameters_rejected(make, match):
 
 def test_not_a_vehicle():
     from bvi_lib.vehicles import as_systems
-    with pytest.raises(ValueError, match="not a vehicle"):
+    with pytest.raises(TypeError, match="not a vehicle"):
         as_systems([object()])
 
 
