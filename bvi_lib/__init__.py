@@ -21,12 +21,12 @@ __all__ = [
     "static_deflection", "read_table",
 ]
 
-from .metrics import amplitude_spectrum, extremes, impact_factor, rms, spectral_peak
+from .metrics import amplitude_spectrum, detectability, extremes, impact_factor, rms, spectral_peak
 from .road import ISO_CLASSES, RoadProfile
 from .simulate import ConvergenceError, SimulationResult, simulate
 from .vehicles import HalfCar, MovingForce, QuarterCar, RigidBar
 
-__all__ += ["amplitude_spectrum", "extremes", "impact_factor", "rms", "spectral_peak",
+__all__ += ["amplitude_spectrum", "detectability", "extremes", "impact_factor", "rms", "spectral_peak",
             "ISO_CLASSES", "RoadProfile", "ConvergenceError", "SimulationResult", "simulate",
             "HalfCar", "MovingForce", "QuarterCar", "RigidBar"]
 from .sweep import sweep

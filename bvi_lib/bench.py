@@ -43,8 +43,8 @@ def _bridge_rows():
 
 
 def main() -> int:
-    from . import HalfCar, modal_analysis, simulate
-    from .thesis import chapter3_bridge
+    from . import modal_analysis, simulate
+    from .thesis import chapter3_bridge, half_car
 
     print("bvi_lib benchmark (best of several runs, this machine; numba loop is single-threaded)\n")
     rows = _bridge_rows()
@@ -53,7 +53,7 @@ def main() -> int:
         print(f"  {name:<{width}}  {1e3 * t:9.3f} ms")
 
     bridge = chapter3_bridge(settlement={0: 0.072})
-    car = HalfCar.thesis()
+    car = half_car()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)     # dt = 1e-3 is coarse for mode 10, as in the thesis
         simulate(bridge, car, 30.0, dt=1e-3)             # JIT warm-up (compiled code is cached on disk)

@@ -128,3 +128,29 @@ def extremes(a) -> dict:
     if a.size == 0:
         raise ValueError("a: empty record")
     return {"min": float(np.min(a)), "max": float(np.max(a)), "rms": rms(a)}
+
+
+def detectability(S: np.ndarray, lo: int = 0, hi: int = -1) -> np.ndarray:
+    """Detectability index of prestress loss from acceleration spectra.
+
+    ``D = |mu_hi - mu_lo| / sigma``: the distance between the mean spectra at
+    two prestress levels (default the lowest and highest), relative to the
+    root-mean-square scatter of single spectra about their level's mean over
+    the roughness realizations (Euclidean norms over frequency).  D > 2 means
+    a single drive separates the two levels against the road noise.
+
+    Parameters
+    ----------
+    S : ndarray, shape (..., n_levels, n_seeds, n_f)
+
+    Returns
+    -------
+    ndarray, shape (...)
+    """
+    S = np.asarray(S, dtype=float)
+    a, b = S[..., lo, :, :], S[..., hi, :, :]
+    mu_a, mu_b = a.mean(axis=-2), b.mean(axis=-2)
+    sep = np.linalg.norm(mu_b - mu_a, axis=-1)
+    var = 0.5 * (np.mean(np.sum((a - mu_a[..., None, :]) ** 2, axis=-1), axis=-1)
+                 + np.mean(np.sum((b - mu_b[..., None, :]) ** 2, axis=-1), axis=-1))
+    return sep / np.sqrt(var)

@@ -184,18 +184,6 @@ class HalfCar:
         for name in ("cs1", "cs2", "ct1", "ct2"):
             object.__setattr__(self, name, check_number(name, getattr(self, name), positive=False))
 
-    @classmethod
-    def thesis(cls, s1: float | None = None, s2: float | None = None) -> "HalfCar":
-        """The vehicle of Chapters 2-4 (after Marchesiello [22]).
-
-        The thesis prints every parameter except ``s1`` and ``s2``; see
-        :data:`THESIS_S1`, :data:`THESIS_S2` for the values used and their
-        evidence.
-        """
-        return cls(mc=8500.0, Ic=4.5e4, mf=300.0, mr=500.0, ks1=1.16e5, ks2=3.73e5,
-                   kt1=7.85e5, kt2=1.57e6, cs1=2.5e4, cs2=3.5e4, ct1=100.0, ct2=200.0,
-                   s1=THESIS_S1 if s1 is None else s1, s2=THESIS_S2 if s2 is None else s2)
-
     @property
     def static_axle_loads(self) -> np.ndarray:
         """``(m_f + m_c s2/(s1+s2)) g`` and ``(m_r + m_c s1/(s1+s2)) g`` (N), Eq. 2.19."""
@@ -221,26 +209,6 @@ class HalfCar:
                              ("z_c", "theta_c", "z_f", "z_r"))
 
 
-#: Centre-of-gravity distances of the thesis half-car (m), which the thesis
-#: never prints.  Evidence, in two steps:
-#:
-#: 1. Ratio.  The no-settlement row of Table 3.2 brackets the front tire force
-#:    between 2.956e4 and 3.144e4 N and the rear between 5.841e4 and 6.307e4 N;
-#:    the mid-ranges (3.050e4, 6.074e4 N) add up to the vehicle weight
-#:    (9.124e4 vs 9.123e4 N), so they estimate the static axle loads of
-#:    Eq. (2.19), giving s2/(s1+s2) = (3.050e4/g - m_f)/m_c = 0.330: the centre
-#:    of gravity at one third of the wheelbase from the rear axle, s1 = 2 s2.
-#: 2. Wheelbase.  Not recoverable from static loads.  Simulating the three
-#:    settlement cases of Table 3.2 (30 m/s, dt = 1e-4 s, 12 Ritz functions)
-#:    for wheelbases 3-8 m and ratios 0.62-0.70, the 21 cells are matched best
-#:    at s1 + s2 = 4.8 m with s1/(s1+s2) = 2/3: mean relative error 1.8 %,
-#:    largest 5.7 % (:func:`bvi_lib.thesis.fit_half_car_geometry`).
-#:
-#: Table 3.2 therefore is not an independent check of this model; Table 2.4
-#: (Chapter 2) is.  See data/README.md.
-THESIS_S1, THESIS_S2 = 3.2, 1.6
-
-
 def as_systems(vehicles) -> list:
     """Vehicle or list of vehicles -> list of :class:`VehicleSystem`."""
     if isinstance(vehicles, (list, tuple)):
@@ -253,7 +221,7 @@ def as_systems(vehicles) -> list:
     for i, v in enumerate(vs):
         if isinstance(v, type):
             raise TypeError(f"vehicles[{i}]: got the class {v.__name__}, not a vehicle; create one, "
-                            f"e.g. {v.__name__}(...) or HalfCar.thesis()")
+                            f"e.g. {v.__name__}(...) or bvi_lib.thesis.half_car()")
         if not callable(getattr(v, "system", None)):
             raise TypeError(f"vehicles[{i}] is not a vehicle: {v!r:.60} "
                             "(use MovingForce, QuarterCar, HalfCar, RigidBar)")

@@ -35,7 +35,7 @@ def test_impact_factor_vanishes_for_a_creeping_load():
 def test_impact_factor_definition():
     """I = (max(-w_dyn)/max(-w_static) - 1) x 100, computed independently here."""
     bridge = thesis.table_2_1_bridge(2)
-    res = bvi.simulate(bridge, bvi.HalfCar.thesis(), speed=30.0, dt=2e-4, n_modes=10)
+    res = bvi.simulate(bridge, thesis.half_car(), speed=30.0, dt=2e-4, n_modes=10)
     Dd = np.max(-res.bridge_displacement(9.0))
     Ds = np.max(-res.static_displacement(9.0)[:, 0])
     assert res.impact_factor(9.0) == pytest.approx((Dd / Ds - 1) * 100)
@@ -49,7 +49,7 @@ def test_detectability_index_on_synthetic_truth():
     rng = np.random.default_rng(0)
     n_seeds, n_f, d = 4000, 5, 1.5
     S = np.stack([rng.normal(0.0, 1.0, (n_seeds, n_f)), rng.normal(d, 1.0, (n_seeds, n_f))])
-    assert thesis.detectability(S) == pytest.approx(d, rel=0.03)
-    assert thesis.detectability(S[::-1]) == pytest.approx(d, rel=0.03)
+    assert bvi.detectability(S) == pytest.approx(d, rel=0.03)
+    assert bvi.detectability(S[::-1]) == pytest.approx(d, rel=0.03)
     S_same = np.stack([rng.normal(0, 1, (n_seeds, n_f))] * 2)
-    assert thesis.detectability(S_same) < 0.01
+    assert bvi.detectability(S_same) < 0.01

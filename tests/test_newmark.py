@@ -18,6 +18,7 @@ import numpy as np
 import pytest
 
 import bvi_lib as bvi
+from bvi_lib import thesis
 from bvi_lib import newmark, thesis
 from bvi_lib.reference import newmark_sdof_free
 
@@ -83,7 +84,7 @@ def test_divergence_is_reported():
 # same discrete equations (same Newmark step, same contact model) exactly at
 # every step, without iteration, so it is an independent reference: a converged
 # iterative run must reproduce it to within the iteration tolerance.
-CAR = bvi.HalfCar.thesis()
+CAR = thesis.half_car()
 
 
 @contextlib.contextmanager

@@ -1,14 +1,14 @@
-"""Live panels (bvi_lib.panels, bvi_lib.thesis_panels): every chapter panel draws at its
+"""Live panels (bvi_lib.panels, bvi_lib.thesis.panels): every chapter panel draws at its
 default and at the extremes of every control; the widget path redraws on a control change,
 shows (and does not raise) a redraw error, and builds no Output widget (the nbclient stall)."""
 import numpy as np
 import pytest
 
-from bvi_lib import thesis_panels
+from bvi_lib import thesis
 from bvi_lib.panels import Control, Panel, live_default
 
-CHAPTER_PANELS = {"chapter 2": thesis_panels.chapter2_panel, "chapter 3": thesis_panels.chapter3_panel,
-                  "chapter 4": thesis_panels.chapter4_panel}
+CHAPTER_PANELS = {"chapter 2": thesis.panels.chapter2_panel, "chapter 3": thesis.panels.chapter3_panel,
+                  "chapter 4": thesis.panels.chapter4_panel}
 
 
 def _check_figure(fig):
@@ -86,7 +86,7 @@ def test_build_time_error_raises():
 
 def test_chapter3_panel_live_moves_every_control():
     """The widget callback path of a chapter panel at every control extreme."""
-    panel = thesis_panels.chapter3_panel()
+    panel = thesis.panels.chapter3_panel()
     panel.widget()
     for c in panel.controls:
         for v in c.extremes():

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import bvi_lib as bvi
+from bvi_lib import thesis
 from bvi_lib import reference, thesis
 
 # Green & Cebon (Ref. [6]), thesis Section 2.4.2
@@ -53,7 +54,7 @@ def test_verification_vehicles_against_ode_reference(case):
 @pytest.fixture(scope="module")
 def ch3_runs():
     bridge = thesis.chapter3_bridge(settlement={0: 0.072})
-    car = bvi.HalfCar.thesis()
+    car = thesis.half_car()
     return {s: bvi.simulate(bridge, car, speed=30.0, dt=1e-4, scheme=s) for s in ("coupled", "iterative")}
 
 
@@ -70,7 +71,7 @@ def test_iterative_scheme_iterates_to_the_coupled_solution():
     """With a tight tolerance the thesis's scheme must iterate (more than one
     pass on some steps) and then coincides with the coupled solution."""
     bridge = thesis.chapter3_bridge(settlement={0: 0.072})
-    car = bvi.HalfCar.thesis()
+    car = thesis.half_car()
     c = bvi.simulate(bridge, car, speed=30.0, dt=1e-3, n_modes=4)
     i = bvi.simulate(bridge, car, speed=30.0, dt=1e-3, n_modes=4, scheme="iterative", tol=1e-10)
     assert i.iterations.max() >= 2
@@ -81,7 +82,7 @@ def test_iterative_scheme_iterates_to_the_coupled_solution():
 def test_convergence_in_dt():
     """Second order: halving dt reduces the change of the peak acceleration."""
     bridge = thesis.chapter3_bridge(settlement={0: 0.072})
-    car = bvi.HalfCar.thesis()
+    car = thesis.half_car()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)
         peaks = [np.max(np.abs(bvi.simulate(bridge, car, 30.0, dt=dt).vehicle_acceleration))
@@ -94,7 +95,7 @@ def test_convergence_in_dt():
 def test_convergence_in_modes():
     """Midspan deflection converges with the number of modes (10 vs 20 within 0.5 %)."""
     bridge = thesis.table_2_1_bridge(2)
-    car = bvi.HalfCar.thesis()
+    car = thesis.half_car()
     w = {n: bvi.simulate(bridge, car, 20.0, dt=1e-4, n_modes=n, method="fe").bridge_displacement(9.0)
          for n in (2, 10, 20)}
     peak = np.max(np.abs(w[20]))
@@ -106,7 +107,7 @@ def test_half_car_creeping_reproduces_statics():
     """v -> 0: the response equals the static deflection under the static axle
     loads and the tire forces equal those loads (Eq. 2.19 static part)."""
     bridge = thesis.table_2_1_bridge(2)
-    car = bvi.HalfCar.thesis()
+    car = thesis.half_car()
     res = bvi.simulate(bridge, car, speed=1.0, dt=2e-3, n_modes=4, method="fe")
     w = res.bridge_displacement(9.0)
     ws = res.static_displacement(9.0)[:, 0]
@@ -119,7 +120,7 @@ def test_half_car_creeping_reproduces_statics():
 
 def test_convoy_geometry_and_responses():
     bridge = thesis.table_2_1_bridge(2)
-    cars = [bvi.HalfCar.thesis()] * 3
+    cars = [thesis.half_car()] * 3
     res = bvi.simulate(bridge, cars, speed=20.0, dt=2e-4, gap=10.0)
     wb = cars[0].s1 + cars[0].s2
     np.testing.assert_allclose(res.axle_offsets, [0, wb, wb + 10, 2 * wb + 10, 2 * wb + 20, 3 * wb + 20])
@@ -134,7 +135,7 @@ def test_convoy_geometry_and_responses():
 
 def test_absolute_displacement_adds_initial_shape():
     bridge = thesis.table_2_1_bridge(2)
-    res = bvi.simulate(bridge, bvi.HalfCar.thesis(), speed=20.0, dt=5e-4, n_modes=6)
+    res = bvi.simulate(bridge, thesis.half_car(), speed=20.0, dt=5e-4, n_modes=6)
     w0 = bvi.initial_deflection(bridge, [9.0])[0]
     np.testing.assert_allclose(res.bridge_displacement(9.0, absolute=True), res.bridge_displacement(9.0) + w0)
     under = res.displacement_under_wheels()
@@ -147,7 +148,7 @@ def test_settled_left_support_no_jump_at_entry():
     the static loads and only the front tire's damper feels the slope of the
     settled span it starts to climb, c_t1 v w0'(0)."""
     bridge = thesis.chapter3_bridge(settlement={0: 0.072})
-    car = bvi.HalfCar.thesis()
+    car = thesis.half_car()
     res = bvi.simulate(bridge, car, speed=30.0, dt=1e-4)
     z, zd, _ = res.vehicle_dofs(0)["z_c"]
     assert z[0] == pytest.approx(-0.072, rel=1e-12) and zd[0] == 0.0
@@ -184,7 +185,7 @@ def test_bad_input(kw, exc, match):
     args = dict(speed=20.0, dt=1e-3, n_modes=4)
     args.update(kw)
     with pytest.raises(exc, match=match):
-        bvi.simulate(bridge, bvi.HalfCar.thesis(), **args)
+        bvi.simulate(bridge, thesis.half_car(), **args)
 
 
 def test_coarse_time_step_warns_with_the_period():

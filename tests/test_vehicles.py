@@ -3,10 +3,11 @@ import numpy as np
 import pytest
 
 import bvi_lib as bvi
+from bvi_lib import thesis
 
 
 def test_half_car_matrices_are_eq_2_18():
-    c = bvi.HalfCar.thesis()
+    c = thesis.half_car()
     s = c.system()
     s1, s2 = c.s1, c.s2
     K = np.array([
@@ -28,7 +29,7 @@ def test_half_car_matrices_are_eq_2_18():
 def test_half_car_rigid_translation_and_static_loads():
     """K_v (1, 0, 1, 1) = (0, 0, kt1, kt2): lifting the road lifts the car
     unstrained; the static axle loads add up to the weight (Eq. 2.19)."""
-    c = bvi.HalfCar.thesis()
+    c = thesis.half_car()
     np.testing.assert_allclose(c.system().K @ [1, 0, 1, 1], [0, 0, c.kt1, c.kt2], atol=1e-6)
     assert c.static_axle_loads.sum() == pytest.approx((c.mc + c.mf + c.mr) * bvi.G)
 
@@ -48,7 +49,7 @@ def test_quarter_car_and_rigid_bar_frequencies():
     (lambda: bvi.QuarterCar(mv=1e3, kv=1e5, cv=-1.0), "cv"),
     (lambda: bvi.MovingForce(P=0.0), "P"),
     (lambda: bvi.RigidBar(Mv=1.0, Iv=1.0, kv=1.0, cv=0.0, d=0.0), "d"),
-    (lambda: bvi.HalfCar.thesis(s1=-1.0), "s1"),
+    (lambda: thesis.half_car(s1=-1.0), "s1"),
 ])
 def test_non_positive_parameters_rejected(make, match):
     with pytest.raises(ValueError, match=match):
@@ -65,7 +66,7 @@ def test_thesis_half_car_geometry_is_the_table_3_2_fit():
     """s1, s2 (never printed) are the best of a grid fit to Table 3.2: the chosen
     geometry must beat its neighbours (wheelbase +-0.4 m, ratio 0.62/0.70)."""
     from bvi_lib import thesis
-    from bvi_lib.vehicles import THESIS_S1, THESIS_S2
+    from bvi_lib.thesis import THESIS_S1, THESIS_S2
     wb, ratio = THESIS_S1 + THESIS_S2, THESIS_S1 / (THESIS_S1 + THESIS_S2)
     rows = thesis.fit_half_car_geometry([wb - 0.4, wb, wb + 0.4], [0.62, ratio, 0.70])
     best = rows[0]

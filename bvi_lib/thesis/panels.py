@@ -17,13 +17,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import thesis
-from .metrics import amplitude_spectrum
-from .modal import modal_analysis
-from .panels import Control, Panel
-from .road import RoadProfile
-from .simulate import simulate
-from .vehicles import HalfCar, QuarterCar
+from ..metrics import amplitude_spectrum
+from ..modal import modal_analysis
+from ..panels import Control, Panel
+from ..road import RoadProfile
+from ..simulate import simulate
+from ..vehicles import QuarterCar
+from . import params as thesis
+from .studies import chapter3_crossing
 
 
 class _ModesCache:
@@ -47,7 +48,7 @@ def chapter2_panel(dt: float = thesis.CH2_DT, n_modes: int = 10, method: str = "
                    n_functions: int = thesis.RITZ_FUNCTIONS["Table 2.2"], zeta: float = thesis.CH2_ZETA,
                    initial: str = "modal", car=None) -> Panel:
     """Chapter 2 panel: Table 2.1 bridge, thesis half-car (Figs. 2.10-2.14)."""
-    car = car or HalfCar.thesis()
+    car = car or thesis.half_car()
     modes_of = _ModesCache(n_modes, method, n_functions)
 
     def draw(fig, prestress, eccentricity, speed, n_spans):
@@ -83,9 +84,9 @@ def chapter3_panel(dt: float = 1e-4, car=None) -> Panel:
 
     def draw(fig, mode, magnitude, v, road_class, seed):
         road = _road(road_class, 36.0, seed)
-        r = thesis.chapter3_crossing(mode, float(v), road=road, dt=dt, settlement=max(magnitude, 1e-9),
+        r = chapter3_crossing(mode, float(v), road=road, dt=dt, settlement=max(magnitude, 1e-9),
                                      keep=True, modes_cache=cache, car=car)
-        r0 = thesis.chapter3_crossing("No", float(v), road=road, dt=dt, keep=True, modes_cache=cache, car=car)
+        r0 = chapter3_crossing("No", float(v), road=road, dt=dt, keep=True, modes_cache=cache, car=car)
         axes = fig.subplots(1, 3)
         for rr, lab, st in ((r0, "no settlement", ":"), (r, f"{mode}, {1e3 * magnitude:.0f} mm", "-")):
             axes[0].plot(rr["t"], rr["a"], st, label=lab)

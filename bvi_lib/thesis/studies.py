@@ -1,0 +1,132 @@
+"""The chapter studies: one Chapter 3 crossing with its summary, the
+roughness Monte Carlo of Chapter 3 and the quarter-car spectra of Chapter 4
+over road realizations (seeds recorded in the results)."""
+from __future__ import annotations
+
+import numpy as np
+
+from ..metrics import amplitude_spectrum, rms
+from ..modal import modal_analysis
+from ..road import ISO_CLASSES, RoadProfile
+from ..simulate import simulate
+from ..sweep import sweep
+from .params import (CH3_POINT_A, CH3_POINT_B, CH3_SETTLEMENT, CH4_LEVELS, RITZ_FUNCTIONS, SETTLEMENT_SUPPORT,
+                     chapter3_bridge, chapter4_bridge, half_car, table_4_2_quarter_car)
+
+
+def chapter3_crossing(mode: str = "No", speed: float = 30.0, road=None, dt: float = 1e-4,
+                      continuous: bool = True, settlement: float = CH3_SETTLEMENT, x_if=None,
+                      keep: bool = False, modes_cache: dict | None = None, car=None) -> dict:
+    """One Chapter 3 crossing and its summary.
+
+    Parameters
+    ----------
+    mode : {"No", "Left", "Center"}
+        Settlement mode (Fig. 3.7): none, left support, centre support.
+    road : None or RoadProfile or class letter
+    continuous : bool
+        False: two simply supported spans (Section 3.4.3.4).
+    x_if : array_like, optional
+        Where to compute the impact factor distribution (default every metre
+        from 1 to 35 m except the centre support).
+    keep : bool
+        Also return decimated time histories.
+
+    Returns
+    -------
+    dict: IF_A, IF_B, IF_x (impact factors, %), a_min, a_max, a_rms,
+    F_front_min/max, F_rear_min/max (N); with keep: t, x_front, wA, wB, a,
+    F_front, F_rear (every 10th step).
+    """
+    if mode not in SETTLEMENT_SUPPORT:
+        raise ValueError(f"mode must be one of {sorted(SETTLEMENT_SUPPORT)}, got {mode!r}")
+    sup = SETTLEMENT_SUPPORT[mode]
+    bridge = chapter3_bridge(settlement=None if sup is None else {sup: settlement}, continuous=continuous)
+    cache = {} if modes_cache is None else modes_cache
+    key = repr(bridge)
+    if key not in cache:
+        cache[key] = modal_analysis(bridge, 10, "ritz", n_functions=RITZ_FUNCTIONS["Table 3.1"])
+    res = simulate(bridge, car or half_car(), speed, dt=dt, modes=cache[key], road=road)
+    x_if = np.setdiff1d(np.arange(1.0, 36.0), [18.0]) if x_if is None else np.asarray(x_if, dtype=float)
+    IF = res.impact_factor(np.concatenate([[CH3_POINT_A, CH3_POINT_B], x_if]))
+    a, F = res.vehicle_acceleration, res.contact_forces
+    out = {"IF_A": float(IF[0]), "IF_B": float(IF[1]), "IF_x": IF[2:], "x_if": x_if,
+           "a_min": float(a.min()), "a_max": float(a.max()), "a_rms": rms(a),
+           "F_front_min": float(F[:, 0].max()), "F_front_max": float(F[:, 0].min()),
+           "F_rear_min": float(F[:, 1].max()), "F_rear_max": float(F[:, 1].min())}
+    if keep:
+        s = slice(None, None, 10)
+        out.update(t=res.time[s], x_front=res.positions[s, 0], wA=res.bridge_displacement(CH3_POINT_A)[s],
+                   wB=res.bridge_displacement(CH3_POINT_B)[s], a=a[s], F_front=F[s, 0], F_rear=F[s, 1])
+    return out
+
+
+def roughness_monte_carlo(seeds, classes=("A", "B", "C"), modes=("No", "Left", "Center"),
+                          speeds=(30.0, 40.0), dt: float = 1e-4, settlement: float = CH3_SETTLEMENT,
+                          progress=None) -> dict:
+    """Impact factors at A and B over many roughness realizations.
+
+    Returns arrays ``IF_A``, ``IF_B`` of shape (n_classes, n_modes, n_speeds,
+    n_seeds) plus the axes ``seeds``, ``classes``, ``modes``, ``speeds``.
+    """
+    seeds, classes, modes, speeds = list(seeds), list(classes), list(modes), list(speeds)
+    cache = {}
+    IF_A = np.zeros((len(classes), len(modes), len(speeds), len(seeds)))
+    IF_B = np.zeros_like(IF_A)
+    rows = sweep(lambda seed, ci, mi, si: chapter3_crossing(modes[mi], speeds[si], RoadProfile(classes[ci], 36.0, seed=seed),
+                                                             dt=dt, settlement=settlement, x_if=[], modes_cache=cache),
+                 {"seed": seeds, "ci": range(len(classes)), "mi": range(len(modes)), "si": range(len(speeds))},
+                 progress=progress, desc="roughness Monte Carlo")
+    for r in rows:
+        k = seeds.index(r["seed"])
+        IF_A[r["ci"], r["mi"], r["si"], k] = r["result"]["IF_A"]
+        IF_B[r["ci"], r["mi"], r["si"], k] = r["result"]["IF_B"]
+    return {"IF_A": IF_A, "IF_B": IF_B, "seeds": np.array(seeds), "classes": np.array(classes),
+            "modes": np.array(modes), "speeds": np.array(speeds)}
+
+
+def quarter_car_spectra(seeds, cases=range(1, 9), speeds=(10.0, 30.0), classes=("A", "B", "C"),
+                        levels=CH4_LEVELS, dt: float = 1e-4, fmax: float = 20.0, progress=None) -> dict:
+    """Amplitude spectra of the quarter-car accelerations of Section 4.4.4
+    over many roughness realizations.
+
+    By linearity (tested in tests/test_simulate.py) the acceleration on a
+    rough road is the smooth-road acceleration (initial deflection + weight)
+    plus ``s_c`` times the response to the class A roughness alone, with
+    ``s_c = 1, 2, 4`` for A, B, C (same phases).  So each (case, speed,
+    level, seed) costs one roughness-only run instead of three.
+
+    Returns
+    -------
+    dict with, for each speed index i: ``f{i}`` (n_f,) Hz and ``S{i}`` of
+    shape (n_cases, n_classes, n_levels, n_seeds, n_f) amplitudes (m/s^2),
+    ``smooth{i}`` (n_cases, n_levels, n_f) smooth-road spectra; and the axes.
+    """
+    seeds, cases, speeds, classes, levels = (list(a) for a in (seeds, cases, speeds, classes, levels))
+    scale = [np.sqrt(ISO_CLASSES[c] / ISO_CLASSES["A"]) for c in classes]
+    bridges = {lv: chapter4_bridge(lv) for lv in levels}
+    modes = {lv: modal_analysis(b, 10, "ritz", n_functions=RITZ_FUNCTIONS["Table 4.1"]) for lv, b in bridges.items()}
+    cars = {c: table_4_2_quarter_car(c) for c in cases}
+    out = {"seeds": np.array(seeds), "cases": np.array(cases), "speeds": np.array(speeds),
+           "classes": np.array(classes), "levels": np.array(levels)}
+    for i, v in enumerate(speeds):
+        smooth = {}
+        for c in cases:
+            for lv in levels:
+                smooth[(c, lv)] = simulate(bridges[lv], cars[c], v, dt=dt, modes=modes[lv]).vehicle_acceleration
+        f, _ = amplitude_spectrum(next(iter(smooth.values())), dt)
+        keep = f <= fmax
+        S = np.zeros((len(cases), len(classes), len(levels), len(seeds), keep.sum()))
+        rows = sweep(lambda seed, ci, li: simulate(bridges[levels[li]], cars[cases[ci]], v, dt=dt, modes=modes[levels[li]],
+                                                   road=RoadProfile("A", 60.0, seed=seed), initial="none",
+                                                   weight=False).vehicle_acceleration,
+                     {"seed": seeds, "ci": range(len(cases)), "li": range(len(levels))}, progress=progress,
+                     desc=f"quarter cars, {v:g} m/s")
+        for r in rows:
+            a0 = smooth[(cases[r["ci"]], levels[r["li"]])]
+            for k, s in enumerate(scale):
+                S[r["ci"], k, r["li"], seeds.index(r["seed"])] = amplitude_spectrum(a0 + s * r["result"], dt)[1][keep]
+        out[f"f{i}"] = f[keep]
+        out[f"S{i}"] = S
+        out[f"smooth{i}"] = np.array([[amplitude_spectrum(smooth[(c, lv)], dt)[1][keep] for lv in levels] for c in cases])
+    return out

@@ -1,0 +1,181 @@
+"""The thesis's tables reproduced cell by cell: frequencies (Tables 2.2, 3.1,
+4.1), the Chapter 2 accelerations (Table 2.4) and the Chapter 3 extremes
+(Table 3.2).
+
+Tolerances (relative) used by :func:`frequency_table`
+-----------------------------------------------------
+- exact / Abaqus columns against ``method="fe"``: 0.1 % (the printed digits
+  of the thesis carry 0.05 % at 6.10 Hz);
+- the thesis's own Ritz columns against ``method="ritz"``: 1 % for modes
+  1-6 and 3 % for modes 7-10 (the Ritz frequencies of the symmetric modes
+  depend strongly on the unstated basis size; see the admissible module).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..bridge import Prestress
+from ..metrics import rms
+from ..modal import modal_analysis
+from ..simulate import simulate
+from ..statics import settlement_membrane_tension
+from ..tables import read_table
+from .params import (A_T21, CH2_DT, CH2_ZETA, E_T21, RITZ_FUNCTIONS, chapter3_bridge, chapter4_bridge,
+                     half_car, table_2_1_bridge)
+
+TOL_EXACT = 1e-3
+
+
+def tol_ritz(mode: int) -> float:
+    """1 % for modes 1-6, 3 % for modes 7-10 (the issue's acceptance)."""
+    return 0.01 if mode <= 6 else 0.03
+
+
+
+_REF19_NOTE = ("Ref. [19]'s frequencies are a uniform 1.0132 x the exact ones on every mode "
+               "(EI/m 2.7 % above Table 2.1's; m = 2000 kg/m instead of 2052 would give 1.0129): "
+               "a different beam, not reproducible from Table 2.1")
+
+
+def _nlgeom_note(T, T_abaqus):
+    return (f"Nlgeom on: Abaqus shifts every mode by about the same amount, the signature of an axial "
+            f"tension T = 4 pi sqrt(m EI) df = {T_abaqus / 1e3:.0f} kN; the membrane tension of the settled "
+            f"shape with EA = 32 GPa x 0.76 m^2 and restrained ends is {T / 1e3:.0f} kN (used here). "
+            f"The Abaqus model's axial restraint and EA are not stated")
+
+
+def _column_spec(name: str, row: dict):
+    """(bridge, method, n_functions, tolerance, note) reproducing one table cell."""
+    mode = row["mode"]
+    if name == "Table 2.2":
+        n_sp = 1 if row["beam"] == "single-span" else 2
+        bridge = table_2_1_bridge(n_sp, force=row["P_kN"] / 3113.0)
+        if row["column"] == "present study":
+            return bridge, "ritz", RITZ_FUNCTIONS[name], tol_ritz(mode), ""
+        note = _REF19_NOTE if row["column"] == "Ref. [19]" else ""
+        return bridge, "fe", None, TOL_EXACT, note
+    if name == "Table 3.1":
+        if row["column"] == "proposed method":
+            return chapter3_bridge(), "ritz", RITZ_FUNCTIONS[name], tol_ritz(mode), ""
+        pct = float(row["settlement_pct_L"])
+        bridge = chapter3_bridge(settlement={1: pct / 100.0 * 36.0} if pct else None)
+        if row["nlgeom"] == "on" and pct > 0:
+            T = settlement_membrane_tension(bridge, E_T21 * A_T21)
+            return bridge.with_(prestress=Prestress(P=-T)), "fe", None, TOL_EXACT, ("nlgeom", T)
+        return bridge, "fe", None, TOL_EXACT, ""
+    if name == "Table 4.1":
+        bridge = chapter4_bridge(row["prestress_pct"], effective=row["rigidity"] == "EI_e")
+        return bridge, "ritz", RITZ_FUNCTIONS[name], tol_ritz(mode), ""
+    raise ValueError(f"unknown frequency table {name!r}; known: Table 2.2, Table 3.1, Table 4.1")
+
+
+_FILES = {"Table 2.2": "table_2_2_frequencies", "Table 3.1": "table_3_1_frequencies",
+          "Table 4.1": "table_4_1_frequencies"}
+
+
+def frequency_table(name: str) -> list:
+    """Every cell of a thesis frequency table with its reproduction.
+
+    Parameters
+    ----------
+    name : {"Table 2.2", "Table 3.1", "Table 4.1"}
+
+    Returns
+    -------
+    list of dict
+        The CSV row plus ``reproduced`` (Hz), ``method``, ``n_functions``,
+        ``tolerance`` (relative), ``within`` and ``note``.
+    """
+    if name not in _FILES:
+        raise ValueError(f"unknown frequency table {name!r}; known: {sorted(_FILES)}")
+    rows = read_table(_FILES[name])
+    cache, out = {}, []
+    for row in rows:
+        bridge, method, nf, tol, note = _column_spec(name, row)
+        key = (repr(bridge), method, nf)
+        if key not in cache:
+            cache[key] = modal_analysis(bridge, 10, method, n_functions=nf).frequencies_hz
+        f = cache[key][row["mode"] - 1]
+        within = abs(f - row["f_hz"]) <= tol * abs(row["f_hz"])
+        if isinstance(note, tuple):               # Table 3.1, Nlgeom on
+            df = row["f_hz"] - _abaqus_off(rows, row)
+            T_ab = 4 * np.pi * np.sqrt(bridge.m * bridge.EI) * df
+            note = _nlgeom_note(note[1], T_ab)
+        out.append(dict(row, reproduced=float(f), method=method, n_functions=nf,
+                        tolerance=tol, within=bool(within), note=note if not within else ""))
+    return out
+
+
+def _abaqus_off(rows, row):
+    """The Nlgeom-off Abaqus value of the same mode (Table 3.1)."""
+    for r in rows:
+        if r["column"] == "Abaqus" and r["nlgeom"] == "off" and r["mode"] == row["mode"] \
+                and r["settlement_pct_L"] == row["settlement_pct_L"]:
+            return r["f_hz"]
+    raise KeyError(row)
+
+
+def describe(row: dict, name: str) -> str:
+    """A readable ``item`` label for a frequency-table row."""
+    if name == "Table 2.2":
+        return f"{row['beam']}, P = {row['P_kN']} kN, mode {row['mode']}, {row['column']} [Hz]"
+    if name == "Table 3.1":
+        if row["column"] == "proposed method":
+            return f"mode {row['mode']}, proposed method [Hz]"
+        return (f"mode {row['mode']}, Abaqus, settlement {row['settlement_pct_L']} % of L, "
+                f"Nlgeom {row['nlgeom']} [Hz]")
+    return f"mode {row['mode']}, {row['rigidity']}, {row['prestress_pct']} % prestress [Hz]"
+
+
+#: Table 3.2 (p. 64): vehicle acceleration (m/s^2) min/max/RMS and tire forces
+#: (1e4 N) front min/max, rear min/max, as printed ("min" is the smaller
+#: magnitude of a negative force).
+TABLE_3_2 = {"No": (-0.294, 0.316, 0.179, -2.956, -3.144, -5.841, -6.307),
+             "Left": (-0.787, 0.660, 0.409, -2.789, -3.343, -5.494, -6.551),
+             "Center": (-1.103, 1.102, 0.573, -2.549, -3.340, -5.243, -6.929)}
+TABLE_3_2_COLUMNS = ("acceleration min [m/s^2]", "acceleration max [m/s^2]", "acceleration RMS [m/s^2]",
+                     "front tire force min [1e4 N]", "front tire force max [1e4 N]",
+                     "rear tire force min [1e4 N]", "rear tire force max [1e4 N]")
+_SETTLEMENT_MODES = {"No": None, "Left": {0: 0.072}, "Center": {1: 0.072}}
+
+
+def table_3_2_cells(car=None, speed: float = 30.0, dt: float = 1e-4, modes_cache=None) -> dict:
+    """Reproduce the 7 cells of each Table 3.2 row with `car` (default thesis half-car).
+
+    Returns {settlement mode: tuple of 7 floats in the units of TABLE_3_2}.
+    """
+    car = car or half_car()
+    cache = {} if modes_cache is None else modes_cache
+    out = {}
+    for name, settle in _SETTLEMENT_MODES.items():
+        bridge = chapter3_bridge(settlement=settle)
+        key = repr(bridge)
+        if key not in cache:
+            cache[key] = modal_analysis(bridge, 10, "ritz", n_functions=RITZ_FUNCTIONS["Table 3.1"])
+        r = simulate(bridge, car, speed, dt=dt, modes=cache[key])
+        a, F = r.vehicle_acceleration, r.contact_forces / 1e4
+        out[name] = (float(a.min()), float(a.max()), rms(a), float(F[:, 0].max()), float(F[:, 0].min()),
+                     float(F[:, 1].max()), float(F[:, 1].min()))
+    return out
+
+
+def table_2_4_cells(zeta: float = CH2_ZETA, initial: str = "modal", dt: float = CH2_DT,
+                    n_modes: int = 10) -> list:
+    """Every cell of Table 2.4 with its reproduction (max |body acceleration|).
+
+    Table 2.1 bridge, thesis half-car, convoys of 1-3 vehicles 10 m apart.
+    Returns the CSV rows plus ``reproduced`` (m/s^2).
+    """
+    bridge = table_2_1_bridge(2, zeta=zeta)
+    modes = modal_analysis(bridge, n_modes, "ritz", n_functions=RITZ_FUNCTIONS["Table 2.2"])
+    car = half_car()
+    rows = read_table("table_2_4_max_acceleration")
+    runs = {}
+    for r in rows:
+        key = (r["speed_m_s"], r["n_vehicles"])
+        if key not in runs:
+            res = simulate(bridge, [car] * r["n_vehicles"], float(r["speed_m_s"]), dt=dt, modes=modes,
+                           gap=10.0, initial=initial)
+            runs[key] = [float(np.abs(res.acceleration_of(i)).max()) for i in range(r["n_vehicles"])]
+        r["reproduced"] = runs[key][r["vehicle"] - 1]
+    return rows
