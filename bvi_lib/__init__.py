@@ -2,37 +2,37 @@
 settlement, reproducing Zhong (2016, NDSU).
 
 Units SI; vertical displacement upward positive; P compression positive;
-settlement downward positive (see :mod:`bvi_lib.bridge`).
+settlement downward positive (see :mod:`bvi_lib.bridge`).  The thesis's own
+parameter sets, tables and studies live in :mod:`bvi_lib.thesis`.
 """
-from .bridge import G, Bridge, Prestress
+from . import cache, thesis
+from .bridge import Bridge, G, Prestress
+from .cache import cached
+from .metrics import amplitude_spectrum, detectability, extremes, impact_factor, rms, spectral_peak
 from .modal import ModalBasis, modal_analysis
+from .precompute import Precomputation
 from .report import compare
 from .rigidity import effective_rigidity
-from .statics import (gravity_deflection, initial_deflection, prestress_camber,
-                      settlement_deflection, settlement_membrane_tension,
-                      static_deflection)
-from .tables import read_table
-from . import thesis
-
-__all__ = [
-    "G", "Bridge", "Prestress", "ModalBasis", "modal_analysis", "compare",
-    "effective_rigidity", "gravity_deflection", "initial_deflection",
-    "prestress_camber", "settlement_deflection", "settlement_membrane_tension",
-    "static_deflection", "read_table",
-]
-
-from .metrics import amplitude_spectrum, detectability, extremes, impact_factor, rms, spectral_peak
 from .road import ISO_CLASSES, RoadProfile
 from .simulate import ConvergenceError, SimulationResult, simulate
+from .statics import (
+                      beam_column_deflection,
+                      gravity_deflection,
+                      initial_deflection,
+                      prestress_camber,
+                      settlement_deflection,
+                      settlement_membrane_tension,
+                      static_deflection,
+)
+from .sweep import sweep
+from .tables import read_table
 from .vehicles import HalfCar, MovingForce, QuarterCar, RigidBar
 
-__all__ += ["amplitude_spectrum", "detectability", "extremes", "impact_factor", "rms", "spectral_peak",
-            "ISO_CLASSES", "RoadProfile", "ConvergenceError", "SimulationResult", "simulate",
-            "HalfCar", "MovingForce", "QuarterCar", "RigidBar"]
-from .sweep import sweep
-
-__all__ += ["sweep"]
-from . import cache
-from .cache import cached
-
-__all__ += ["cached"]
+__all__ = [
+    "G", "Bridge", "Prestress", "cached", "amplitude_spectrum", "detectability", "extremes", "impact_factor",
+    "rms", "spectral_peak", "ModalBasis", "modal_analysis", "Precomputation", "compare", "effective_rigidity",
+    "ISO_CLASSES", "RoadProfile", "ConvergenceError", "SimulationResult", "simulate", "beam_column_deflection",
+    "gravity_deflection", "initial_deflection", "prestress_camber", "settlement_deflection",
+    "settlement_membrane_tension", "static_deflection", "sweep", "read_table", "HalfCar", "MovingForce",
+    "QuarterCar", "RigidBar", "cache", "thesis",
+]

@@ -44,6 +44,7 @@ def _bridge_rows():
 
 def main() -> int:
     from . import modal_analysis, simulate
+    from .precompute import Precomputation
     from .thesis import chapter3_bridge, half_car
 
     print("bvi_lib benchmark (best of several runs, this machine; numba loop is single-threaded)\n")
@@ -67,7 +68,7 @@ def main() -> int:
                 rep = 3 if dt < 1e-4 else 7
                 cold = _best(lambda: simulate(chapter3_bridge(settlement={0: 0.072}), car, 30.0, dt=dt,
                                               scheme=scheme), rep)
-                modes = modal_analysis(bridge, 10)
+                modes = Precomputation(modal_analysis(bridge, 10))   # tables reused, as in sweeps
                 simulate(bridge, car, 30.0, dt=dt, scheme=scheme, modes=modes)
                 warm = _best(lambda: simulate(bridge, car, 30.0, dt=dt, scheme=scheme, modes=modes), rep)
                 n = simulate(bridge, car, 30.0, dt=dt, scheme=scheme, modes=modes).n_steps

@@ -27,14 +27,15 @@ Each independent beam is called a *segment* here.
 """
 from __future__ import annotations
 
+import dataclasses
+import warnings
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Mapping
 
 import numpy as np
 
-import warnings
-
+from . import fe
 from .checks import check_bool, check_instance, check_int, check_number, check_real
 
 #: Gravitational acceleration used throughout (m/s^2).  The thesis never
@@ -282,12 +283,8 @@ class Bridge:
         Computed from the finite-element eigenproblem ``K v = P K_G1 v``
         (Hermite cubics, 40 elements per span; converged to < 1e-6).
         """
-        from .fe import buckling_load
-
-        return buckling_load(self)
+        return fe.buckling_load(self)
 
     def with_(self, **changes) -> "Bridge":
         """Copy with some fields changed (``bridge.with_(prestress=...)``)."""
-        from dataclasses import replace
-
-        return replace(self, **changes)
+        return dataclasses.replace(self, **changes)

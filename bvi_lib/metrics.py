@@ -26,6 +26,7 @@ from __future__ import annotations
 import numpy as np
 
 from .checks import check_array, check_choice, check_number, check_positions, check_real
+from .statics import static_deflection
 
 
 def static_response(res, x, static: str = "modal") -> np.ndarray:
@@ -40,11 +41,9 @@ def static_response(res, x, static: str = "modal") -> np.ndarray:
         Wx = res.modes.shapes(x) / res.modes.omega[:, None] ** 2           # (n_modes, n_x)
         for k in range(pos.shape[1]):
             m = on[:, k]
-            W, _ = res._modetable(pos[m, k])                               # (n_on, n_modes)
+            W, _ = res.tables.mode_table(pos[m, k])                               # (n_on, n_modes)
             out[m] += loads[m, k][:, None] * (W @ Wx)
     elif static == "exact":
-        from .statics import static_deflection
-
         grid = np.linspace(0.0, res.bridge.length, 2001)
         for j, xj in enumerate(x):
             infl = static_deflection(res.bridge, grid, [xj], [1.0])       # unit load at x_j

@@ -27,6 +27,7 @@ import scipy.sparse.linalg as spla
 
 from . import fe
 from .admissible import admissible_functions
+from .bridge import Bridge
 from .checks import check_choice, check_instance, check_int, check_positions
 
 #: Default number of Zhou admissible functions per segment.  Chosen so that
@@ -76,7 +77,6 @@ class ModalBasis:
         self.n_functions = n_functions
         self.omega = np.sqrt(omega2)
         self._segments = segments
-        self._cache = {}          # interpolation tables reused by bvi_lib.simulate
         # for each segment: which global mode numbers, which local columns
         self._map = []
         for s in range(len(segments)):
@@ -252,8 +252,6 @@ def modal_analysis(bridge, n_modes: int = 10, method: str = "ritz",
     -------
     ModalBasis
     """
-    from .bridge import Bridge
-
     check_instance("bridge", bridge, Bridge, "(bvi_lib.Bridge)")
     n_modes = check_int("n_modes", n_modes, 1, 400)
     check_choice("method", method, ("ritz", "fe"))

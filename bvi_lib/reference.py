@@ -19,7 +19,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from .bridge import G
+from . import fe
+from .newmark import newmark_constants
 
 
 def _ss_modes(bridge, n_modes):
@@ -149,8 +150,6 @@ def fe_direct_time_history(bridge, x0: float, force, t, x_out: float, n_el_per_s
     """
     import scipy.linalg as sla
 
-    from . import fe
-    from .newmark import newmark_constants
 
     if len(bridge.segments) != 1:
         raise ValueError("continuous bridges only")

@@ -18,6 +18,9 @@ from __future__ import annotations
 import json
 import math
 import os
+from pathlib import Path
+
+from .checks import check_int, check_number, check_real
 
 REPORT_ENV = "BVI_REPORT_FILE"
 
@@ -47,8 +50,6 @@ def compare(source: str, item: str, thesis: float, reproduced: float,
     dict with keys source, item, thesis, reproduced, tolerance, within,
     rel_error, note (and seeds, when given).
     """
-    from .checks import check_int, check_number, check_real
-
     for name, v in (("source", source), ("item", item), ("note", note)):
         if not isinstance(v, str):
             raise TypeError(f"{name} must be a str, got {type(v).__name__} {v!r:.40}")
@@ -81,8 +82,6 @@ def compare(source: str, item: str, thesis: float, reproduced: float,
 
 def write_report(items: list, out_dir) -> tuple:
     """Write ``report.json`` and ``report.md`` into `out_dir`; return the paths."""
-    from pathlib import Path
-
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     jpath, mpath = out / "report.json", out / "report.md"

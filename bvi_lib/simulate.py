@@ -37,19 +37,16 @@ import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.interpolate import CubicHermiteSpline
 
 from . import newmark
-from .bridge import G, Bridge
-from .checks import (check_bool, check_choice, check_instance, check_int, check_number, check_positions,
-                     check_real)
+from .bridge import Bridge
+from .checks import check_bool, check_choice, check_instance, check_int, check_number, check_positions, check_real
+from .metrics import impact_factor, static_response
 from .modal import ModalBasis, modal_analysis
+from .precompute import Precomputation
 from .road import RoadProfile, road_function
 from .statics import initial_deflection
 from .vehicles import as_systems
-
-_GRID_STEP = 1e-2        # m, interpolation grid of the mode shapes and w_0
-_ROAD_STEP = 5e-3        # m, finest interpolation grid when there is roughness
 
 #: Largest memory (bytes) a run may plan for its tables and histories; beyond
 #: it :func:`simulate` refuses up front, with the estimate and what to change.
@@ -58,87 +55,6 @@ MAX_RUN_BYTES = 6 * 2**30
 
 class ConvergenceError(RuntimeError):
     """The iterative scheme did not converge, or the run diverged."""
-
-
-# ----------------------------------------------------------------------
-def _span_grids(bridge, step=_GRID_STEP):
-    """Per span: uniform grid nodes including both supports, spacing <= step."""
-    xs = bridge.supports
-    grids = []
-    for a, b in zip(xs[:-1], xs[1:]):
-        n = max(int(np.ceil((b - a) / step)), 16)
-        grids.append(np.linspace(a, b, n + 1))
-    return grids
-
-
-class _ModeTable:
-    """Cubic-Hermite tables of the mode shapes, one per span."""
-
-    def __init__(self, modes: ModalBasis):
-        L = modes.bridge.length
-        self.edges = modes.bridge.supports
-        self.splines = []
-        for g in _span_grids(modes.bridge):
-            inner = np.clip(g, g[0] + 1e-9 * L, g[-1] - 1e-9 * L)   # one-sided slopes at hinges
-            W, dW = modes.shapes(inner, (0, 1))
-            W[:, [0, -1]] = modes.shapes(g[[0, -1]])
-            self.splines.append(CubicHermiteSpline(g, W.T, dW.T))
-
-    def __call__(self, x):
-        """W(x), W'(x): each (n_x, n_modes)."""
-        x = np.asarray(x, dtype=float)
-        span = np.clip(np.searchsorted(self.edges, x, side="right") - 1, 0, len(self.splines) - 1)
-        nm = self.splines[0].c.shape[-1]
-        W, dW = np.zeros((x.size, nm)), np.zeros((x.size, nm))
-        for s, sp in enumerate(self.splines):
-            m = span == s
-            if np.any(m):
-                W[m] = sp(x[m])
-                dW[m] = sp(x[m], 1)
-        return W, dW
-
-
-def _profile_table(bridge, modes, road, initial):
-    """Cubic-Hermite table of w_0(x) + r(x) over the bridge (value, slope)."""
-    from .statics import _exact
-
-    L = bridge.length
-    splines = []
-    step = _GRID_STEP
-    if road is not None:
-        step = min(_GRID_STEP, getattr(road, "spacing", 0.1) / 20, _ROAD_STEP)
-    for g in _span_grids(bridge, step):
-        inner = np.clip(g, g[0] + 1e-9 * L, g[-1] - 1e-9 * L)
-        if initial == "none":
-            w0, dw0 = np.zeros(g.size), np.zeros(g.size)
-        elif initial == "exact":
-            q = -bridge.m * G if bridge.gravity else 0.0
-            w0, dw0 = _exact(bridge, inner, q=q, Mo=bridge.Mo, derivative=(0, 1))
-            w0[[0, -1]] = _exact(bridge, g[[0, -1]], q=q, Mo=bridge.Mo)
-        else:
-            w0 = initial_deflection(bridge, g, modes)
-            h = 1e-6 * L
-            dw0 = (initial_deflection(bridge, np.clip(inner + h, 0, L), modes)
-                   - initial_deflection(bridge, np.clip(inner - h, 0, L), modes)) / (2 * h)
-        if road is not None:
-            rf = getattr(road, "fast", road)
-            w0 = w0 + rf(g)
-            dw0 = dw0 + rf(inner, 1)
-        splines.append(CubicHermiteSpline(g, w0, dw0))
-    edges = bridge.supports
-
-    def table(x):
-        x = np.asarray(x, dtype=float)
-        span = np.clip(np.searchsorted(edges, x, side="right") - 1, 0, len(splines) - 1)
-        u, du = np.zeros(x.size), np.zeros(x.size)
-        for s, sp in enumerate(splines):
-            m = span == s
-            if np.any(m):
-                u[m] = sp(x[m])
-                du[m] = sp(x[m], 1)
-        return u, du
-
-    return table
 
 
 # ----------------------------------------------------------------------
@@ -197,8 +113,7 @@ class SimulationResult:
     contact_forces: np.ndarray = field(repr=False)
     iterations: np.ndarray = field(repr=False)
     scheme: str = "coupled"
-    _profile: object = field(default=None, repr=False)
-    _modetable: object = field(default=None, repr=False)
+    tables: Precomputation = field(default=None, repr=False)
     initial: str = "exact"
     weight: bool = True
     road: object = None
@@ -276,7 +191,7 @@ class SimulationResult:
         out = np.full(x.shape, np.nan)
         for k in range(x.shape[1]):
             xk = x[on[:, k], k]
-            W, _ = self._modetable(xk)
+            W, _ = self.tables.mode_table(xk)
             w = np.einsum("nm,nm->n", W, self.q[on[:, k]])
             if absolute:
                 w = w + self.initial_shape(xk)
@@ -320,14 +235,10 @@ class SimulationResult:
     # --- metrics (see bvi_lib.metrics) -----------------------------------
     def impact_factor(self, x, static: str = "modal") -> np.ndarray:
         """Impact factor (%) at x, Eq. (2.21); see :func:`bvi_lib.metrics.impact_factor`."""
-        from .metrics import impact_factor
-
         return impact_factor(self, x, static=static)
 
     def static_displacement(self, x, static: str = "modal") -> np.ndarray:
         """Quasi-static displacement at x under the axle loads, (n_steps, n_x)."""
-        from .metrics import static_response
-
         return static_response(self, x, static=static)
 
 
@@ -347,7 +258,7 @@ def _validate(bridge, speed, dt, scheme, gap, t_extra, tol, initial, max_iter, w
 
 
 def estimate_bytes(n_steps: int, n_axles: int, n_modes: int, n_vehicle_dofs: int, length: float,
-                   grid_step: float = _GRID_STEP) -> int:
+                   grid_step: float = 1e-2) -> int:
     """Memory a run plans for (bytes): axle tables, histories and interpolation grids.
 
     Axle tables ``phi, dphi`` (n_steps, n_axles, n_modes) and road samples
@@ -430,8 +341,10 @@ def simulate(bridge, vehicles, speed: float = 20.0, dt: float = 1e-4, n_modes: i
         ``weight=False, initial="none"`` the run is the response to the
         roughness alone; by linearity the full response is the sum of that
         and a smooth-road run (tested).
-    modes : ModalBasis, optional
-        Reuse a basis computed for this bridge (sweeps).
+    modes : ModalBasis or Precomputation, optional
+        Reuse a basis computed for this bridge; a
+        :class:`~bvi_lib.precompute.Precomputation` also reuses its
+        interpolation tables (sweeps: build it once).
 
     Returns
     -------
@@ -444,10 +357,11 @@ def simulate(bridge, vehicles, speed: float = 20.0, dt: float = 1e-4, n_modes: i
     L = bridge.length
     if modes is None:
         modes = modal_analysis(bridge, v_["n_modes"], method, n_functions=n_functions)
-    else:
-        check_instance("modes", modes, ModalBasis, "(from bvi_lib.modal_analysis)")
-        if modes.bridge != bridge:
-            raise ValueError("modes were computed for a different bridge")
+    tables = modes if isinstance(modes, Precomputation) else \
+        Precomputation(check_instance("modes", modes, ModalBasis, "(from bvi_lib.modal_analysis, or a Precomputation)"))
+    modes = tables.modes
+    if modes.bridge != bridge:
+        raise ValueError("modes were computed for a different bridge")
     check_time_step(modes, dt, systems=systems)
     if speed > 100.0 and any(sys_.n_dof for sys_ in systems):
         warnings.warn(f"speed = {speed:g} m/s ({3.6 * speed:.0f} km/h) is beyond any road vehicle's; "
@@ -488,32 +402,10 @@ def simulate(bridge, vehicles, speed: float = 20.0, dt: float = 1e-4, n_modes: i
     on = (x >= 0) & (x <= L)
 
     # precomputed mode values and road under the axles
-    table = modes._cache.get("table")
-    if table is None:
-        table = modes._cache["table"] = _ModeTable(modes)
     rfun = road_function(road, L)
-    # a RoadProfile is keyed by its realization (fingerprint); a plain callable is never cached
-    # (the same function object can return other values after its globals change)
-    key = ("profile", initial, rfun.fingerprint if isinstance(rfun, RoadProfile) else None)
-    profile = modes._cache.get(key) if rfun is None or isinstance(rfun, RoadProfile) else None
-    if profile is None:
-        profile = _profile_table(bridge, modes, rfun, initial)
-        if rfun is None or isinstance(rfun, RoadProfile):
-            modes._cache[key] = profile
+    profile = tables.profile(rfun, initial)
     nb = modes.n_modes
-    pkey = ("phi", speed, dt, ns, tuple(offsets))
-    if pkey in modes._cache:
-        phi, dphi = modes._cache[pkey]
-    else:
-        phi = np.zeros((ns, offsets.size, nb))
-        dphi = np.zeros_like(phi)
-        for kk in range(offsets.size):
-            m = on[:, kk]
-            phi[m, kk], dphi[m, kk] = table(x[m, kk])
-        if phi.size <= 2_000_000:          # keep the last small table (sweeps); never tens of MB
-            phi.flags.writeable = dphi.flags.writeable = False
-            modes._cache = {k: v for k, v in modes._cache.items() if k[0] != "phi"}
-            modes._cache[pkey] = (phi, dphi)
+    phi, dphi = tables.axle_modes(x, on, (speed, dt, ns, tuple(offsets)))
     u0 = np.zeros((ns, offsets.size))
     du0 = np.zeros_like(u0)
     u_in, _ = profile(np.array([0.0]))
@@ -567,5 +459,5 @@ def simulate(bridge, vehicles, speed: float = 20.0, dt: float = 1e-4, n_modes: i
                             axle_vehicle=owner, dof_offsets=dof_off, q=out["q"], qd=out["qd"],
                             qdd=out["qdd"], Z=out["Z"], Zd=out["Zd"], Zdd=out["Zdd"],
                             contact_forces=out["F"], iterations=iters, scheme=scheme,
-                            _profile=profile, _modetable=table, initial=initial, weight=v_["weight"],
+                            tables=tables, initial=initial, weight=v_["weight"],
                             road=rfun if isinstance(rfun, RoadProfile) or rfun is None else road)

@@ -43,8 +43,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .bridge import G, Bridge
+from .bridge import Bridge, G
 from .checks import check_array, check_instance, check_int, check_number, check_positions
+from .modal import ModalBasis
 
 _N_SERIES = 14
 _Z_SERIES = 0.5
@@ -285,13 +286,32 @@ class _SegmentSolution:
         return np.einsum("nk,nk->n", B[derivative], c) + p[derivative]
 
 
-def _exact(bridge, x, q=0.0, loads=(), Mo=0.0, settle=True, derivative=0):
-    """Exact static deflection for the given loads (see module docstring).
+def beam_column_deflection(bridge, x, q=0.0, loads=(), Mo=0.0, settle=True, derivative=0):
+    """Exact static deflection of the beam-column (module docstring), m, upward positive.
 
-    `derivative` may be a tuple, e.g. ``(0, 1)``, to get several at once
-    (a list of arrays).
+    Parameters
+    ----------
+    bridge : Bridge
+        Geometry, ``EI``, axial force ``P`` and settlements.
+    x : array_like, shape (n_x,)
+        Positions (m), ``0 <= x <= L``.
+    q : float
+        Uniform load (N/m, upward positive; self-weight is ``-m g``).
+    loads : sequence of (position [m], force [N, upward +])
+        Point loads.
+    Mo : float
+        End moment of every segment (N m, positive for upward camber).
+    settle : bool
+        Impose the bridge's support settlements.
+    derivative : int or tuple of int
+        0 to 3: w and its first three x-derivatives; a tuple returns a list.
+
+    Returns
+    -------
+    ndarray, shape (n_x,), or a list of them
     """
-    x = np.atleast_1d(np.asarray(x, dtype=float))
+    check_instance("bridge", bridge, Bridge, "(bvi_lib.Bridge)")
+    x = check_positions("x", x, 0.0, bridge.length)
     ders = derivative if isinstance(derivative, tuple) else (derivative,)
     out = [np.zeros(x.size) for _ in ders]
     segs = bridge.segments
@@ -316,8 +336,6 @@ def _modal(modes, x, rhs):
 
 
 def _check_modes(bridge, modes):
-    from .modal import ModalBasis
-
     check_instance("modes", modes, ModalBasis, "(from bvi_lib.modal_analysis)")
     if modes.bridge != bridge:
         raise ValueError("modes were computed for a different bridge")
@@ -340,7 +358,7 @@ def prestress_camber(bridge, x, modes=None) -> np.ndarray:
     """
     x = _check_x(bridge, x)
     if modes is None:
-        return _exact(bridge, x, Mo=bridge.Mo, settle=False)
+        return beam_column_deflection(bridge, x, Mo=bridge.Mo, settle=False)
     _check_modes(bridge, modes)
     return _modal(modes, x, modes.end_moment_load(bridge.Mo))
 
@@ -354,7 +372,7 @@ def gravity_deflection(bridge, x, modes=None) -> np.ndarray:
     x = _check_x(bridge, x)
     q = -bridge.m * G
     if modes is None:
-        return _exact(bridge, x, q=q, settle=False)
+        return beam_column_deflection(bridge, x, q=q, settle=False)
     _check_modes(bridge, modes)
     return _modal(modes, x, modes.uniform_load(q))
 
@@ -366,7 +384,7 @@ def settlement_deflection(bridge, x) -> np.ndarray:
     effect of the settled shape is included.  Shape (n_x,).
     """
     x = _check_x(bridge, x)
-    return _exact(bridge, x)
+    return beam_column_deflection(bridge, x)
 
 
 def initial_deflection(bridge, x, modes=None) -> np.ndarray:
@@ -384,7 +402,7 @@ def initial_deflection(bridge, x, modes=None) -> np.ndarray:
     x = _check_x(bridge, x)
     q = -bridge.m * G if bridge.gravity else 0.0
     if modes is None:
-        return _exact(bridge, x, q=q, Mo=bridge.Mo)
+        return beam_column_deflection(bridge, x, q=q, Mo=bridge.Mo)
     _check_modes(bridge, modes)
     rhs = modes.end_moment_load(bridge.Mo) + modes.uniform_load(q)
     return _modal(modes, x, rhs) + settlement_deflection(bridge, x)
@@ -421,7 +439,7 @@ def static_deflection(bridge, x, load_positions, loads, modes=None) -> np.ndarra
     on = (pos >= 0) & (pos <= bridge.length)
     pos, F = pos[on], F[on]
     if modes is None:
-        return _exact(bridge, x, loads=list(zip(pos, F)), settle=False)
+        return beam_column_deflection(bridge, x, loads=list(zip(pos, F)), settle=False)
     _check_modes(bridge, modes)
     return _modal(modes, x, modes.point_load(pos, F) if pos.size else np.zeros(modes.n_modes))
 
@@ -447,5 +465,5 @@ def settlement_membrane_tension(bridge, EA: float, n_points: int = 20001) -> flo
     n_points = check_int("n_points", n_points, 101, 10**7)
     x = np.linspace(0.0, bridge.length, n_points)
     b = bridge.with_(prestress=None)
-    slope = _exact(b, x, derivative=1)
+    slope = beam_column_deflection(b, x, derivative=1)
     return float(EA / (2.0 * bridge.length) * np.trapezoid(slope**2, x))

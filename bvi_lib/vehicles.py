@@ -31,8 +31,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .checks import check_number
 from .bridge import G
+from .checks import check_number
 
 
 @dataclass(frozen=True)

@@ -19,7 +19,7 @@ import pytest
 
 import bvi_lib as bvi
 from bvi_lib import thesis
-from bvi_lib import newmark, thesis
+from bvi_lib import newmark
 from bvi_lib.reference import newmark_sdof_free
 
 

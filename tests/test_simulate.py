@@ -7,7 +7,7 @@ import pytest
 
 import bvi_lib as bvi
 from bvi_lib import thesis
-from bvi_lib import reference, thesis
+from bvi_lib import reference
 
 # Green & Cebon (Ref. [6]), thesis Section 2.4.2
 REF6 = dict(spans=[40.0], EI=1.27e11, m=12000.0, zeta=0.02)
@@ -153,8 +153,8 @@ def test_settled_left_support_no_jump_at_entry():
     z, zd, _ = res.vehicle_dofs(0)["z_c"]
     assert z[0] == pytest.approx(-0.072, rel=1e-12) and zd[0] == 0.0
     assert res.vehicle_acceleration[0] == pytest.approx(0.0, abs=1e-12)
-    from bvi_lib.statics import _exact
-    slope = _exact(bridge, np.array([0.0]), q=-bridge.m * bvi.G, derivative=1)[0]
+    from bvi_lib.statics import beam_column_deflection
+    slope = beam_column_deflection(bridge, np.array([0.0]), q=-bridge.m * bvi.G, derivative=1)[0]
     expected = -car.static_axle_loads - np.array([car.ct1 * 30.0 * slope, 0.0])
     np.testing.assert_allclose(res.contact_forces[0], expected, rtol=1e-9)
 

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import bvi_lib as bvi
-from bvi_lib.statics import _exact
+from bvi_lib.statics import beam_column_deflection
 from conftest import EI_T21, M_T21, MO_T21, P_T21
 
 L = 18.0
@@ -61,7 +61,7 @@ def test_settlement_three_moment_equation(support, y):
     """Two equal spans, support displacements y0, y1, y2 (upward):
     M1 = 3 EI (y0 - 2 y1 + y2) / (2 L^2) (Clapeyron)."""
     b = bvi.Bridge(spans=[L, L], EI=EI_T21, m=M_T21, settlement={support: 0.072})
-    M1 = EI_T21 * _exact(b, np.array([L]), derivative=2)[0]
+    M1 = EI_T21 * beam_column_deflection(b, np.array([L]), derivative=2)[0]
     assert M1 == pytest.approx(3 * EI_T21 * (y[0] - 2 * y[1] + y[2]) / (2 * L**2), rel=1e-10)
     np.testing.assert_allclose(bvi.settlement_deflection(b, b.supports), y, atol=1e-14)
 
@@ -80,9 +80,9 @@ def test_two_span_self_weight_reaction():
     EI[w'''] at the support equals it, and M1 = -q L^2 / 8."""
     b = bvi.Bridge(spans=[L, L], EI=EI_T21, m=M_T21)
     q = M_T21 * bvi.G
-    M1 = EI_T21 * _exact(b, np.array([L]), q=-q, derivative=2)[0]
+    M1 = EI_T21 * beam_column_deflection(b, np.array([L]), q=-q, derivative=2)[0]
     assert M1 == pytest.approx(-q * L**2 / 8, rel=1e-10)
-    V = EI_T21 * (_exact(b, np.array([L + 1e-9]), q=-q, derivative=3)[0] - _exact(b, np.array([L - 1e-9]), q=-q, derivative=3)[0])
+    V = EI_T21 * (beam_column_deflection(b, np.array([L + 1e-9]), q=-q, derivative=3)[0] - beam_column_deflection(b, np.array([L - 1e-9]), q=-q, derivative=3)[0])
     assert V == pytest.approx(5 * q * L / 4, rel=1e-6)
 
 
@@ -93,7 +93,7 @@ def test_exact_solution_satisfies_the_beam_column_equation():
     q = -M_T21 * bvi.G
     x = np.array([3.0, 9.0, 25.0, 40.0])
     h = 1e-3
-    w2 = lambda x: _exact(b, x, q=q, Mo=b.Mo, derivative=2)
+    w2 = lambda x: beam_column_deflection(b, x, q=q, Mo=b.Mo, derivative=2)
     w4 = (w2(x + h) - 2 * w2(x) + w2(x - h)) / h**2
     np.testing.assert_allclose(EI_T21 * w4 + P_T21 * w2(x), q, rtol=1e-4)
     # end conditions: EI w'' = -Mo at both ends
@@ -101,7 +101,7 @@ def test_exact_solution_satisfies_the_beam_column_equation():
 
 
 @pytest.mark.parametrize("method", ["ritz", "fe"])
-def test_modal_initial_deflection_close_to_exact(method):
+def test_modal_initial_deflection_close_tobeam_column_deflection(method):
     """Fig. 2.4 / 3.5 / 4.4: the truncated modal camber and self-weight
     deflection converge to the exact ones: with the thesis's 10 modes within
     3 % of the peak (the end moments load the higher modes), with 40 modes
@@ -124,7 +124,7 @@ def test_initial_deflection_is_the_sum():
     np.testing.assert_allclose(bvi.initial_deflection(b, x), parts, atol=1e-13)
 
 
-def test_static_deflection_modal_vs_exact():
+def test_static_deflection_modal_vsbeam_column_deflection():
     """D_s of Eq. (2.21) with 10 modes against the exact solution (within 2 %)."""
     b = bvi.Bridge(spans=[L, L], EI=EI_T21, m=M_T21, prestress=bvi.Prestress(P=P_T21, Mo=MO_T21))
     modes = bvi.modal_analysis(b, 10, "fe")
@@ -224,7 +224,7 @@ def test_exact_against_fe_statics(PL2_EI, case):
                    settlement={1: 0.03})
     kw = FE_CASES[case]
     nodes, w_fe = _fe_static(b, **kw)
-    w = _exact(b, nodes, settle=kw.get("settle", False), q=kw.get("q", 0.0), Mo=kw.get("Mo", 0.0))
+    w = beam_column_deflection(b, nodes, settle=kw.get("settle", False), q=kw.get("q", 0.0), Mo=kw.get("Mo", 0.0))
     assert np.max(np.abs(w - w_fe)) < 3e-8 * np.max(np.abs(w))
 
 
@@ -267,7 +267,7 @@ def test_large_tension_regression(P):
     string value -2.718e-5 m times 1 - 2/(kL) = 0.963."""
     b = bvi.Bridge(spans=[18.0, 18.0], EI=EI_T, m=M_T, prestress=bvi.Prestress(P=P), gravity=True)
     x = np.linspace(0.0, 36.0, 3601)
-    for v in _exact(b, x, q=-M_T * bvi.G, derivative=(0, 1, 2, 3)):
+    for v in beam_column_deflection(b, x, q=-M_T * bvi.G, derivative=(0, 1, 2, 3)):
         assert np.all(np.isfinite(v))
     nodes, w_fe = _fe_static(b, q=-M_T * bvi.G)
     w = bvi.initial_deflection(b, nodes)
@@ -289,7 +289,7 @@ def test_end_moments_under_large_tension():
     x = np.array([0.0, 0.01, 0.05, 0.2, 9.0, 17.9, 18.0])
     exact = Mo / T * (1 - (np.exp(-k * x) + np.exp(-k * (L - x))) / (1 + np.exp(-k * L)))
     np.testing.assert_allclose(bvi.prestress_camber(b, x), exact, rtol=1e-12, atol=1e-15 * Mo / T)
-    np.testing.assert_allclose(EI_T * _exact(b, np.array([0.0, L]), Mo=Mo, derivative=2), -Mo, rtol=1e-12)
+    np.testing.assert_allclose(EI_T * beam_column_deflection(b, np.array([0.0, L]), Mo=Mo, derivative=2), -Mo, rtol=1e-12)
 
 
 SWITCH_CASES = {
@@ -316,6 +316,6 @@ def test_continuity_across_basis_switch(case):
         T = EI_T * (statics._KH_BOUNDED / h) ** 2 * f
         b = bvi.Bridge(spans=[18.0, 18.0], EI=EI_T, m=M_T, prestress=bvi.Prestress(P=-T), settlement={1: 0.03})
         assert statics._is_bounded(-T / EI_T, h) == (f > 1)
-        out.append(_exact(b, x, derivative=(0, 1, 2, 3), **{"settle": False, **kw}))
+        out.append(beam_column_deflection(b, x, derivative=(0, 1, 2, 3), **{"settle": False, **kw}))
     for below, above in zip(*out):
         assert np.max(np.abs(above - below)) < 1e-10 * np.max(np.abs(below))

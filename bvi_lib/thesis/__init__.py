@@ -15,12 +15,48 @@ The modelling modules of :mod:`bvi_lib` hold no thesis data; everything
 here is re-exported, so ``from bvi_lib import thesis; thesis.chapter3_bridge()``
 reads as before.
 """
-from .params import (A_T21, CH2_DT, CH2_ZETA, CH3_POINT_A, CH3_POINT_B, CH3_SETTLEMENT, CH4_HALF_CAR_SPEED,
-                     CH4_LEVELS, E_T21, EI_CH3, EI_G_CH4, FC_CH4, I_T21, M_CH3, M_CH4, MO_CH4, MO_T21, P_CH4,
-                     P_T21, RHO_T21, RITZ_FUNCTIONS, SETTLEMENT_SUPPORT, THESIS_S1, THESIS_S2, chapter3_bridge,
-                     chapter4_bridge, half_car, table_2_1_bridge, table_2_3_bridge, table_4_2_quarter_car)
-from .tables import (TABLE_3_2, TABLE_3_2_COLUMNS, TOL_EXACT, describe, frequency_table, table_2_4_cells,
-                     table_3_2_cells, tol_ritz)
-from .studies import chapter3_crossing, quarter_car_spectra, roughness_monte_carlo
-from .calibration import fit_half_car_geometry
 from . import panels
+from .calibration import fit_half_car_geometry
+from .params import (
+                     A_T21,
+                     CH2_DT,
+                     CH2_ZETA,
+                     CH3_POINT_A,
+                     CH3_POINT_B,
+                     CH3_SETTLEMENT,
+                     CH4_HALF_CAR_SPEED,
+                     CH4_LEVELS,
+                     E_T21,
+                     EI_CH3,
+                     EI_G_CH4,
+                     FC_CH4,
+                     I_T21,
+                     M_CH3,
+                     M_CH4,
+                     MO_CH4,
+                     MO_T21,
+                     P_CH4,
+                     P_T21,
+                     RHO_T21,
+                     RITZ_FUNCTIONS,
+                     SETTLEMENT_SUPPORT,
+                     THESIS_S1,
+                     THESIS_S2,
+                     chapter3_bridge,
+                     chapter4_bridge,
+                     half_car,
+                     table_2_1_bridge,
+                     table_2_3_bridge,
+                     table_4_2_quarter_car,
+)
+from .studies import chapter3_crossing, quarter_car_spectra, roughness_monte_carlo
+from .tables import (
+                     TABLE_3_2,
+                     TABLE_3_2_COLUMNS,
+                     TOL_EXACT,
+                     describe,
+                     frequency_table,
+                     table_2_4_cells,
+                     table_3_2_cells,
+                     tol_ritz,
+)

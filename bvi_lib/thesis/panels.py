@@ -20,6 +20,7 @@ import numpy as np
 from ..metrics import amplitude_spectrum
 from ..modal import modal_analysis
 from ..panels import Control, Panel
+from ..precompute import Precomputation
 from ..road import RoadProfile
 from ..simulate import simulate
 from ..vehicles import QuarterCar
@@ -28,7 +29,7 @@ from .studies import chapter3_crossing
 
 
 class _ModesCache:
-    """Modal bases reused across redraws, keyed by the bridge's repr."""
+    """Modal bases and their interpolation tables reused across redraws, keyed by the bridge's repr."""
 
     def __init__(self, n_modes, method, n_functions):
         self.n_modes, self.method, self.n_functions, self._d = n_modes, method, n_functions, {}
@@ -36,7 +37,7 @@ class _ModesCache:
     def __call__(self, bridge):
         key = repr(bridge)
         if key not in self._d:
-            self._d[key] = modal_analysis(bridge, self.n_modes, self.method, n_functions=self.n_functions)
+            self._d[key] = Precomputation(modal_analysis(bridge, self.n_modes, self.method, n_functions=self.n_functions))
         return self._d[key]
 
 

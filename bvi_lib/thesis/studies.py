@@ -7,11 +7,22 @@ import numpy as np
 
 from ..metrics import amplitude_spectrum, rms
 from ..modal import modal_analysis
+from ..precompute import Precomputation
 from ..road import ISO_CLASSES, RoadProfile
 from ..simulate import simulate
 from ..sweep import sweep
-from .params import (CH3_POINT_A, CH3_POINT_B, CH3_SETTLEMENT, CH4_LEVELS, RITZ_FUNCTIONS, SETTLEMENT_SUPPORT,
-                     chapter3_bridge, chapter4_bridge, half_car, table_4_2_quarter_car)
+from .params import (
+    CH3_POINT_A,
+    CH3_POINT_B,
+    CH3_SETTLEMENT,
+    CH4_LEVELS,
+    RITZ_FUNCTIONS,
+    SETTLEMENT_SUPPORT,
+    chapter3_bridge,
+    chapter4_bridge,
+    half_car,
+    table_4_2_quarter_car,
+)
 
 
 def chapter3_crossing(mode: str = "No", speed: float = 30.0, road=None, dt: float = 1e-4,
@@ -45,7 +56,7 @@ def chapter3_crossing(mode: str = "No", speed: float = 30.0, road=None, dt: floa
     cache = {} if modes_cache is None else modes_cache
     key = repr(bridge)
     if key not in cache:
-        cache[key] = modal_analysis(bridge, 10, "ritz", n_functions=RITZ_FUNCTIONS["Table 3.1"])
+        cache[key] = Precomputation(modal_analysis(bridge, 10, "ritz", n_functions=RITZ_FUNCTIONS["Table 3.1"]))
     res = simulate(bridge, car or half_car(), speed, dt=dt, modes=cache[key], road=road)
     x_if = np.setdiff1d(np.arange(1.0, 36.0), [18.0]) if x_if is None else np.asarray(x_if, dtype=float)
     IF = res.impact_factor(np.concatenate([[CH3_POINT_A, CH3_POINT_B], x_if]))
@@ -105,7 +116,8 @@ def quarter_car_spectra(seeds, cases=range(1, 9), speeds=(10.0, 30.0), classes=(
     seeds, cases, speeds, classes, levels = (list(a) for a in (seeds, cases, speeds, classes, levels))
     scale = [np.sqrt(ISO_CLASSES[c] / ISO_CLASSES["A"]) for c in classes]
     bridges = {lv: chapter4_bridge(lv) for lv in levels}
-    modes = {lv: modal_analysis(b, 10, "ritz", n_functions=RITZ_FUNCTIONS["Table 4.1"]) for lv, b in bridges.items()}
+    modes = {lv: Precomputation(modal_analysis(b, 10, "ritz", n_functions=RITZ_FUNCTIONS["Table 4.1"]))
+             for lv, b in bridges.items()}
     cars = {c: table_4_2_quarter_car(c) for c in cases}
     out = {"seeds": np.array(seeds), "cases": np.array(cases), "speeds": np.array(speeds),
            "classes": np.array(classes), "levels": np.array(levels)}

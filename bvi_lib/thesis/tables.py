@@ -17,11 +17,21 @@ import numpy as np
 from ..bridge import Prestress
 from ..metrics import rms
 from ..modal import modal_analysis
+from ..precompute import Precomputation
 from ..simulate import simulate
 from ..statics import settlement_membrane_tension
 from ..tables import read_table
-from .params import (A_T21, CH2_DT, CH2_ZETA, E_T21, RITZ_FUNCTIONS, chapter3_bridge, chapter4_bridge,
-                     half_car, table_2_1_bridge)
+from .params import (
+    A_T21,
+    CH2_DT,
+    CH2_ZETA,
+    E_T21,
+    RITZ_FUNCTIONS,
+    chapter3_bridge,
+    chapter4_bridge,
+    half_car,
+    table_2_1_bridge,
+)
 
 TOL_EXACT = 1e-3
 
@@ -151,7 +161,7 @@ def table_3_2_cells(car=None, speed: float = 30.0, dt: float = 1e-4, modes_cache
         bridge = chapter3_bridge(settlement=settle)
         key = repr(bridge)
         if key not in cache:
-            cache[key] = modal_analysis(bridge, 10, "ritz", n_functions=RITZ_FUNCTIONS["Table 3.1"])
+            cache[key] = Precomputation(modal_analysis(bridge, 10, "ritz", n_functions=RITZ_FUNCTIONS["Table 3.1"]))
         r = simulate(bridge, car, speed, dt=dt, modes=cache[key])
         a, F = r.vehicle_acceleration, r.contact_forces / 1e4
         out[name] = (float(a.min()), float(a.max()), rms(a), float(F[:, 0].max()), float(F[:, 0].min()),
@@ -167,7 +177,7 @@ def table_2_4_cells(zeta: float = CH2_ZETA, initial: str = "modal", dt: float = 
     Returns the CSV rows plus ``reproduced`` (m/s^2).
     """
     bridge = table_2_1_bridge(2, zeta=zeta)
-    modes = modal_analysis(bridge, n_modes, "ritz", n_functions=RITZ_FUNCTIONS["Table 2.2"])
+    modes = Precomputation(modal_analysis(bridge, n_modes, "ritz", n_functions=RITZ_FUNCTIONS["Table 2.2"]))
     car = half_car()
     rows = read_table("table_2_4_max_acceleration")
     runs = {}

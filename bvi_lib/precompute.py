@@ -1,0 +1,190 @@
+"""Interpolation tables shared by the runs on one bridge (thesis-independent).
+
+:func:`bvi_lib.simulate` evaluates, at the axle positions of every step, the
+mode shapes and their slopes and the road the tires meet (initial
+deflection + roughness).  These are tabulated once on fine grids and
+interpolated with cubic Hermite splines (values and slopes at the nodes).
+
+:class:`Precomputation` holds them explicitly for one modal basis: build it
+once and pass it as ``simulate(..., modes=pre)`` to reuse the tables across
+runs (sweeps); a plain :class:`~bvi_lib.modal.ModalBasis` builds fresh ones.
+Nothing is stored on the modal basis itself.
+
+Units: m; displacements upward positive.
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy.interpolate import CubicHermiteSpline
+
+from .bridge import G
+from .modal import ModalBasis
+from .road import RoadProfile
+from .statics import beam_column_deflection, initial_deflection
+
+_GRID_STEP = 1e-2        # m, interpolation grid of the mode shapes and w_0
+_ROAD_STEP = 5e-3        # m, finest interpolation grid when there is roughness
+
+#: Largest axle table (values) kept between runs: the last small one is reused
+#: by sweeps at one speed; larger ones (long runs at fine dt) are never kept.
+KEEP_AXLE_TABLE = 2_000_000
+
+
+def _span_grids(bridge, step=_GRID_STEP):
+    """Per span: uniform grid nodes including both supports, spacing <= step."""
+    xs = bridge.supports
+    grids = []
+    for a, b in zip(xs[:-1], xs[1:]):
+        n = max(int(np.ceil((b - a) / step)), 16)
+        grids.append(np.linspace(a, b, n + 1))
+    return grids
+
+
+class ModeTable:
+    """Cubic-Hermite tables of the mode shapes, one per span (1 cm grid).
+
+    Calling it with positions x, shape (n_x,), returns ``W, W'`` each of
+    shape (n_x, n_modes): the mass-normalised modes and their slopes
+    (error ~ (h k)^4 / 384, below 1e-8 relative for the tenth mode of an
+    18 m span).
+    """
+
+    def __init__(self, modes: ModalBasis):
+        L = modes.bridge.length
+        self.edges = modes.bridge.supports
+        self.splines = []
+        for g in _span_grids(modes.bridge):
+            inner = np.clip(g, g[0] + 1e-9 * L, g[-1] - 1e-9 * L)   # one-sided slopes at hinges
+            W, dW = modes.shapes(inner, (0, 1))
+            W[:, [0, -1]] = modes.shapes(g[[0, -1]])
+            self.splines.append(CubicHermiteSpline(g, W.T, dW.T))
+
+    def __call__(self, x):
+        """W(x), W'(x): each (n_x, n_modes)."""
+        x = np.asarray(x, dtype=float)
+        span = np.clip(np.searchsorted(self.edges, x, side="right") - 1, 0, len(self.splines) - 1)
+        nm = self.splines[0].c.shape[-1]
+        W, dW = np.zeros((x.size, nm)), np.zeros((x.size, nm))
+        for s, sp in enumerate(self.splines):
+            m = span == s
+            if np.any(m):
+                W[m] = sp(x[m])
+                dW[m] = sp(x[m], 1)
+        return W, dW
+
+
+def profile_table(bridge, modes, road, initial):
+    """Cubic-Hermite table of ``w_0(x) + r(x)`` over the bridge.
+
+    Parameters
+    ----------
+    bridge, modes
+        The bridge and its basis (for ``initial="modal"``).
+    road : None or callable ``road(x, derivative)``
+        Roughness (normalised by :func:`bvi_lib.road.road_function`).
+    initial : {"exact", "modal", "none"}
+
+    Returns
+    -------
+    callable x -> (u, du/dx), each of shape (n_x,) (m, upward positive)
+    """
+    L = bridge.length
+    splines = []
+    step = _GRID_STEP
+    if road is not None:
+        step = min(_GRID_STEP, getattr(road, "spacing", 0.1) / 20, _ROAD_STEP)
+    for g in _span_grids(bridge, step):
+        inner = np.clip(g, g[0] + 1e-9 * L, g[-1] - 1e-9 * L)
+        if initial == "none":
+            w0, dw0 = np.zeros(g.size), np.zeros(g.size)
+        elif initial == "exact":
+            q = -bridge.m * G if bridge.gravity else 0.0
+            w0, dw0 = beam_column_deflection(bridge, inner, q=q, Mo=bridge.Mo, derivative=(0, 1))
+            w0[[0, -1]] = beam_column_deflection(bridge, g[[0, -1]], q=q, Mo=bridge.Mo)
+        else:
+            w0 = initial_deflection(bridge, g, modes)
+            h = 1e-6 * L
+            dw0 = (initial_deflection(bridge, np.clip(inner + h, 0, L), modes)
+                   - initial_deflection(bridge, np.clip(inner - h, 0, L), modes)) / (2 * h)
+        if road is not None:
+            rf = getattr(road, "fast", road)
+            w0 = w0 + rf(g)
+            dw0 = dw0 + rf(inner, 1)
+        splines.append(CubicHermiteSpline(g, w0, dw0))
+    edges = bridge.supports
+
+    def table(x):
+        x = np.asarray(x, dtype=float)
+        span = np.clip(np.searchsorted(edges, x, side="right") - 1, 0, len(splines) - 1)
+        u, du = np.zeros(x.size), np.zeros(x.size)
+        for s, sp in enumerate(splines):
+            m = span == s
+            if np.any(m):
+                u[m] = sp(x[m])
+                du[m] = sp(x[m], 1)
+        return u, du
+
+    return table
+
+
+
+
+class Precomputation:
+    """The interpolation tables of one modal basis, reusable across runs.
+
+    Parameters
+    ----------
+    modes : ModalBasis
+
+    Attributes
+    ----------
+    modes : ModalBasis
+    mode_table : ModeTable
+        Mode shapes and slopes, built on first use.
+    """
+
+    def __init__(self, modes: ModalBasis):
+        if not isinstance(modes, ModalBasis):
+            raise TypeError(f"modes must be a ModalBasis (from bvi_lib.modal_analysis), got {type(modes).__name__}")
+        self.modes = modes
+        self._mode_table = None
+        self._profiles = {}
+        self._axles = None
+
+    @property
+    def bridge(self):
+        return self.modes.bridge
+
+    @property
+    def mode_table(self) -> ModeTable:
+        if self._mode_table is None:
+            self._mode_table = ModeTable(self.modes)
+        return self._mode_table
+
+    def profile(self, road, initial: str):
+        """:func:`profile_table` for `road` (normalised) and `initial`; kept for
+        smooth roads and RoadProfiles (keyed by their fingerprint), rebuilt for a
+        plain callable (the same function object can return other values later)."""
+        if road is not None and not isinstance(road, RoadProfile):
+            return profile_table(self.bridge, self.modes, road, initial)
+        key = (initial, None if road is None else road.fingerprint)
+        if key not in self._profiles:
+            self._profiles[key] = profile_table(self.bridge, self.modes, road, initial)
+        return self._profiles[key]
+
+    def axle_modes(self, x, on, key) -> tuple:
+        """Mode values and slopes under each axle, ``phi, dphi`` of shape
+        (n_steps, n_axles, n_modes) (zero off the bridge); `key` identifies
+        the kinematics (speed, dt, n_steps, offsets), the last small table is kept."""
+        if self._axles is not None and self._axles[0] == key:
+            return self._axles[1]
+        ns, na = x.shape
+        phi = np.zeros((ns, na, self.modes.n_modes))
+        dphi = np.zeros_like(phi)
+        for k in range(na):
+            m = on[:, k]
+            phi[m, k], dphi[m, k] = self.mode_table(x[m, k])
+        phi.flags.writeable = dphi.flags.writeable = False
+        if phi.size <= KEEP_AXLE_TABLE:
+            self._axles = (key, (phi, dphi))
+        return phi, dphi
