@@ -3,8 +3,8 @@
 
 Modal superposition with mass-normalised modes: every mode is an
 independent oscillator ``q'' + 2 zeta w q' + w^2 q = W_i(x0) F(t)``,
-integrated by the same Newmark rule as the vehicle problems (gamma = 1/2,
-beta = 1/4).  Displacements relative to the static equilibrium, upward
+integrated by the same Newmark update as the vehicle problems (gamma = 1/2,
+beta = 1/4; :func:`bvi_lib.newmark.integrate_linear`).  Displacements relative to the static equilibrium, upward
 positive; F upward positive (N).
 """
 from __future__ import annotations
@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from .modal import ModalBasis
-from .newmark import newmark_constants
+from .newmark import integrate_linear, newmark_constants
 
 
 def point_load_response(modes: ModalBasis, x0: float, force, t) -> dict:
@@ -45,15 +45,9 @@ def point_load_response(modes: ModalBasis, x0: float, force, t) -> dict:
     W0 = modes.shapes([x0])[:, 0]
     w, zeta = modes.omega, modes.bridge.zeta
     c, k = 2 * zeta * w, w**2
-    a0, a1, a2, a3, a4, a5, g0, g1 = newmark_constants(dt)
+    a0, a1 = newmark_constants(dt)[:2]
     keff = k + a0 + a1 * c
-    n = t.size
-    q = np.zeros((n, w.size)); qd = np.zeros_like(q); qdd = np.zeros_like(q)
-    qdd[0] = W0 * F[0]
-    for i in range(1, n):
-        rhs = W0 * F[i] + (a0 * q[i - 1] + a2 * qd[i - 1] + a3 * qdd[i - 1]) \
-            + c * (a1 * q[i - 1] + a4 * qd[i - 1] + a5 * qdd[i - 1])
-        q[i] = rhs / keff
-        qdd[i] = a0 * (q[i] - q[i - 1]) - a2 * qd[i - 1] - a3 * qdd[i - 1]
-        qd[i] = qd[i - 1] + g0 * qdd[i - 1] + g1 * qdd[i]
+    fq = W0[None, :] * F[:, None]                     # modal loads, (n_t, n_modes)
+    q, qd, qdd = integrate_linear(lambda r: r / keff, lambda y: y, lambda y: c * y, fq, dt,
+                                  np.zeros(w.size), np.zeros(w.size), fq[0])
     return {"t": t, "q": q, "qd": qd, "qdd": qdd}

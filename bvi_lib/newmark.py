@@ -119,7 +119,7 @@ def run_coupled(omega2, cb, Mv, Cv, Kv, A, kc, cc, Ws, phi, dphi, u0, du0, v, k,
     """
     ns, na, nb = phi.shape
     nv = Mv.shape[0]
-    a0, a1, a2, a3, a4, a5, g0, g1 = k[0], k[1], k[2], k[3], k[4], k[5], k[6], k[7]
+    a0, a1 = k[0], k[1]
     Dinv = 1.0 / (omega2 + a0 + a1 * cb)
     Kvv = Kv + a0 * Mv + a1 * Cv
     Kvinv = np.linalg.inv(Kvv) if nv > 0 else np.zeros((0, 0))
@@ -146,12 +146,8 @@ def run_coupled(omega2, cb, Mv, Cv, Kv, A, kc, cc, Ws, phi, dphi, u0, du0, v, k,
     sk = np.empty(na); tk = np.empty(na); xb = np.empty(nb); xv = np.empty(nv)
     for n in range(ns):
         if n > 0:
-            for i in range(nb):
-                y1b[i] = a0 * qn[i] + a2 * qdn[i] + a3 * qddn[i]
-                y2b[i] = a1 * qn[i] + a4 * qdn[i] + a5 * qddn[i]
-            for j in range(nv):
-                y1v[j] = a0 * zn[j] + a2 * zdn[j] + a3 * zddn[j]
-                y2v[j] = a1 * zn[j] + a4 * zdn[j] + a5 * zddn[j]
+            history(qn, qdn, qddn, k, y1b, y2b)
+            history(zn, zdn, zddn, k, y1v, y2v)
             for kk in range(na):
                 s = 0.0
                 for i in range(nb):
@@ -223,16 +219,8 @@ def run_coupled(omega2, cb, Mv, Cv, Kv, A, kc, cc, Ws, phi, dphi, u0, du0, v, k,
                     s += (alpha[kk] * phi[n, kk, i] + v * cc[kk] * dphi[n, kk, i]) * xb[i]
                 for j in range(nv):
                     xv[j] += KA[j, kk] * s
-            for i in range(nb):
-                acc = a0 * (xb[i] - qn[i]) - a2 * qdn[i] - a3 * qddn[i]
-                qdn[i] = qdn[i] + g0 * qddn[i] + g1 * acc
-                qddn[i] = acc
-                qn[i] = xb[i]
-            for j in range(nv):
-                acc = a0 * (xv[j] - zn[j]) - a2 * zdn[j] - a3 * zddn[j]
-                zdn[j] = zdn[j] + g0 * zddn[j] + g1 * acc
-                zddn[j] = acc
-                zn[j] = xv[j]
+            advance(xb, qn, qdn, qddn, k)
+            advance(xv, zn, zdn, zddn, k)
             if not (_finite(qn) and _finite(zn)):
                 return DIVERGED, n
         _record(n, qn, qdn, qddn, zn, zdn, zddn, phi, dphi, A, kc, cc, Ws, u0, du0, v, q, qd, qdd, Z, Zd, Zdd, F)
@@ -266,12 +254,65 @@ def _road(n, phi, dphi, u0, du0, v, qs, qds, w, u, ud):
 
 @njit(cache=True)
 def _rates(x, xn, xdn, xddn, k, xd, xdd):
-    """Newmark velocity and acceleration at t_{n+1} from the displacement x."""
+    """Newmark velocity and acceleration at t_{n+1} from the displacement x
+    (Bathe Table 9.3): ``x'' = a0 (x - x_n) - a2 x'_n - a3 x''_n``,
+    ``x' = x'_n + g0 x''_n + g1 x''``.  The one place this update is written."""
     a0, a2, a3, g0, g1 = k[0], k[2], k[3], k[6], k[7]
     for i in range(x.size):
         acc = a0 * (x[i] - xn[i]) - a2 * xdn[i] - a3 * xddn[i]
         xd[i] = xdn[i] + g0 * xddn[i] + g1 * acc
         xdd[i] = acc
+
+
+@njit(cache=True)
+def advance(x, xn, xdn, xddn, k):
+    """Move the state (xn, xdn, xddn) in place to t_{n+1}, where the displacement is x."""
+    _rates(x, xn, xdn, xddn, k, xdn, xddn)
+    for i in range(x.size):
+        xn[i] = x[i]
+
+
+@njit(cache=True)
+def history(xn, xdn, xddn, k, y1, y2):
+    """The Newmark history terms of the step from t_n: ``y1 = a0 x + a2 x' + a3 x''``
+    (multiplies M) and ``y2 = a1 x + a4 x' + a5 x''`` (multiplies C), in place."""
+    a0, a1, a2, a3, a4, a5 = k[0], k[1], k[2], k[3], k[4], k[5]
+    for i in range(xn.size):
+        y1[i] = a0 * xn[i] + a2 * xdn[i] + a3 * xddn[i]
+        y2[i] = a1 * xn[i] + a4 * xdn[i] + a5 * xddn[i]
+
+
+def integrate_linear(solve, apply_M, apply_C, f, dt, x0, v0, a0_):
+    """Newmark (average acceleration) for ``M x'' + C x' + K x = f(t)`` with
+    constant matrices: the reference integrations (:mod:`bvi_lib.forced`,
+    :mod:`bvi_lib.reference`) use this, with the kernels' update.
+
+    Parameters
+    ----------
+    solve : callable rhs -> x
+        Solves ``(K + a0 M + a1 C) x = rhs`` (factorised once by the caller).
+    apply_M, apply_C : callable y -> M y, C y
+    f : ndarray, shape (n_t, n)
+        Load at every step.
+    dt : float
+    x0, v0, a0_ : ndarray, shape (n,)
+        Initial displacement, velocity and acceleration.
+
+    Returns
+    -------
+    x, v, a : ndarray, shape (n_t, n)
+    """
+    k = newmark_constants(dt)
+    n_t = f.shape[0]
+    x, v, a = (np.empty((n_t, x0.size)) for _ in range(3))
+    xn, vn, an = (np.array(z, dtype=float) for z in (x0, v0, a0_))
+    y1, y2 = np.empty_like(xn), np.empty_like(xn)
+    x[0], v[0], a[0] = xn, vn, an
+    for i in range(1, n_t):
+        history(xn, vn, an, k, y1, y2)
+        advance(solve(f[i] + apply_M(y1) + apply_C(y2)), xn, vn, an, k)
+        x[i], v[i], a[i] = xn, vn, an
+    return x, v, a
 
 
 @njit(cache=True)
@@ -389,7 +430,7 @@ def run_iterative(omega2, cb, Mv, Cv, Kv, A, kc, cc, Ws, phi, dphi, u0, du0, v, 
     """
     ns, na, nb = phi.shape
     nv = Mv.shape[0]
-    a0, a1, a2, a3, a4, a5, g0, g1 = k[0], k[1], k[2], k[3], k[4], k[5], k[6], k[7]
+    a0, a1, g0, g1 = k[0], k[1], k[6], k[7]
     dt = g0 + g1
     Kveff = Kv + a0 * Mv + a1 * Cv
     Kvinv = np.linalg.inv(Kveff) if nv > 0 else np.zeros((0, 0))
@@ -405,6 +446,7 @@ def run_iterative(omega2, cb, Mv, Cv, Kv, A, kc, cc, Ws, phi, dphi, u0, du0, v, 
     qn = X0[:nb].copy(); qdn = Xd0[:nb].copy(); qddn = Xdd0[:nb].copy()
     zn = X0[nb:].copy(); zdn = Xd0[nb:].copy(); zddn = Xdd0[nb:].copy()
     qj = np.empty(nb); qdj = np.empty(nb); qddj = np.empty(nb); qold = np.empty(nb); hb = np.empty(nb)
+    y1b = np.empty(nb); y2b = np.empty(nb); y1v = np.empty(nv); y2v = np.empty(nv)
     zj = np.empty(nv); zdj = np.empty(nv); zddj = np.empty(nv); hv = np.empty(nv); rv = np.empty(nv)
     w = np.empty(na); wold = np.empty(na); u = np.empty(na); ud = np.empty(na)
     Fk = np.empty(na); Fold = np.empty(na); Fmag = np.empty(na); Fscale = np.empty(na)
@@ -415,13 +457,14 @@ def run_iterative(omega2, cb, Mv, Cv, Kv, A, kc, cc, Ws, phi, dphi, u0, du0, v, 
             it = 0
         else:
             # Newmark history of the step (constant over the iterations)
+            history(qn, qdn, qddn, k, y1b, y2b)
             for i in range(nb):
-                hb[i] = a0 * qn[i] + a2 * qdn[i] + a3 * qddn[i] + cb[i] * (a1 * qn[i] + a4 * qdn[i] + a5 * qddn[i])
+                hb[i] = y1b[i] + cb[i] * y2b[i]
+            history(zn, zdn, zddn, k, y1v, y2v)
             for j in range(nv):
                 s = 0.0
                 for l in range(nv):
-                    s += Mv[j, l] * (a0 * zn[l] + a2 * zdn[l] + a3 * zddn[l]) \
-                        + Cv[j, l] * (a1 * zn[l] + a4 * zdn[l] + a5 * zddn[l])
+                    s += Mv[j, l] * y1v[l] + Cv[j, l] * y2v[l]
                 hv[j] = s
             # predictor: bridge at constant acceleration, vehicle riding on it
             for i in range(nb):

@@ -17,10 +17,11 @@ Units SI, displacements upward positive, forces on the bridge upward positive.
 from __future__ import annotations
 
 import numpy as np
+import scipy.linalg as sla
 from scipy.integrate import solve_ivp
 
 from . import fe
-from .newmark import newmark_constants
+from .newmark import integrate_linear, newmark_constants
 
 
 def _ss_modes(bridge, n_modes):
@@ -148,9 +149,6 @@ def fe_direct_time_history(bridge, x0: float, force, t, x_out: float, n_el_per_s
     ``C = M Phi diag(2 zeta w) Phi^T M``.  ``x0`` and ``x_out`` must be mesh
     nodes (multiples of span / n_el_per_span).  Returns ``w``, ``a`` at x_out.
     """
-    import scipy.linalg as sla
-
-
     if len(bridge.segments) != 1:
         raise ValueError("continuous bridges only")
     mesh = fe.mesh_segment(bridge, bridge.segments[0], n_el_per_span)
@@ -171,20 +169,12 @@ def fe_direct_time_history(bridge, x0: float, force, t, x_out: float, n_el_per_s
     t = np.asarray(t, dtype=float)
     dt = t[1] - t[0]
     F = np.asarray(force(t) if callable(force) else force, dtype=float)
-    a0, a1, a2, a3, a4, a5, g0, g1 = newmark_constants(dt)
+    a0, a1 = newmark_constants(dt)[:2]
     lu = sla.lu_factor(K + a0 * M + a1 * C)
     n = K.shape[0]
-    u = np.zeros(n); v = np.zeros(n); acc = np.zeros(n)
-    f = np.zeros(n); f[i_in] = F[0]
-    acc = np.linalg.solve(M, f)
-    w_out, a_out = [u[i_out]], [acc[i_out]]
-    for k in range(1, t.size):
-        f[:] = 0.0
-        f[i_in] = F[k]
-        rhs = f + M @ (a0 * u + a2 * v + a3 * acc) + C @ (a1 * u + a4 * v + a5 * acc)
-        un = sla.lu_solve(lu, rhs)
-        an = a0 * (un - u) - a2 * v - a3 * acc
-        v = v + g0 * acc + g1 * an
-        u, acc = un, an
-        w_out.append(u[i_out]); a_out.append(acc[i_out])
-    return {"t": t, "w": np.array(w_out), "a": np.array(a_out)}
+    f = np.zeros((t.size, n))
+    f[:, i_in] = F
+    u, _, acc = integrate_linear(lambda r: sla.lu_solve(lu, r), lambda y: M @ y, lambda y: C @ y, f, dt,
+                                 np.zeros(n), np.zeros(n), np.linalg.solve(M, f[0]))
+    w_out, a_out = u[:, i_out], acc[:, i_out]
+    return {"t": t, "w": w_out, "a": a_out}

@@ -236,3 +236,19 @@ def test_thesis_half_car_iterations_stay_few():
     it = res.iterations[1:]
     assert it.mean() < 1.01
     assert it.max() <= 2
+
+
+def test_integrate_linear_is_the_exact_discrete_newmark_oscillator():
+    """integrate_linear (used by forced.py and reference.py) with the kernels' update: an
+    undamped oscillator under Newmark's average acceleration rule is x_n = cos(n Omega dt)
+    exactly, with tan(Omega dt / 2) = omega dt / 2 (no amplitude error, period elongation)."""
+    from bvi_lib.newmark import integrate_linear, newmark_constants
+
+    omega, dt, n = 2 * np.pi * 3.0, 0.02, 400
+    a0 = newmark_constants(dt)[0]
+    keff = omega**2 + a0
+    x, v, a = integrate_linear(lambda r: r / keff, lambda y: y, lambda y: 0.0 * y, np.zeros((n, 1)), dt,
+                               np.ones(1), np.zeros(1), -omega**2 * np.ones(1))
+    Omega = 2 / dt * np.arctan(omega * dt / 2)
+    np.testing.assert_allclose(x[:, 0], np.cos(Omega * dt * np.arange(n)), atol=1e-12)
+    np.testing.assert_allclose(a[:, 0], -omega**2 * x[:, 0], rtol=1e-9, atol=1e-9)
