@@ -349,7 +349,7 @@ CASES = [
     ("chapter4_bridge effective str", lambda: thesis.chapter4_bridge(100.0, effective="yes"), T, "effective"),
     ("table_4_2 case 9", lambda: thesis.table_4_2_quarter_car(9), V, "case"),
     ("table_4_2 case str", lambda: thesis.table_4_2_quarter_car("1"), T, "case"),
-    ("chapter3_crossing mode", lambda: thesis.chapter3_crossing("Right"), V, "mode"),
+    ("chapter3_crossing settlement_case", lambda: thesis.chapter3_crossing("Right"), V, "settlement_case"),
     ("frequency_table unknown", lambda: thesis.frequency_table("Table 9.9"), V, "frequency table"),
 ]
 

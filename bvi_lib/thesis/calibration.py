@@ -18,7 +18,7 @@ def fit_half_car_geometry(wheelbases, ratios, dt: float = 1e-4) -> list:
     for wb in wheelbases:
         for ratio in ratios:
             car = half_car(s1=ratio * wb, s2=(1 - ratio) * wb)
-            cells = table_3_2_cells(car, dt=dt, modes_cache=cache)
+            cells = table_3_2_cells(car, dt=dt, tables_cache=cache)
             e = [abs(cells[k][i] / TABLE_3_2[k][i] - 1) for k in TABLE_3_2 for i in range(7)]
             rows.append((float(np.mean(e)), float(np.max(e)), float(wb), float(ratio)))
     return sorted(rows)

@@ -3,7 +3,7 @@
 - :func:`chapter2_panel`: prestress force and eccentricity, speed, spans
   (Section 2.4.3): vehicle acceleration and absolute bridge displacement
   under the front wheel, against the unprestressed bridge.
-- :func:`chapter3_panel`: settlement mode and magnitude, speed, roughness
+- :func:`chapter3_panel`: settlement case and magnitude, speed, roughness
   class and seed (Section 3.4.3): acceleration, front tire force and the
   impact factor along the bridge, against no settlement.
 - :func:`chapter4_panel`: prestress level, speed, quarter-car mass and
@@ -83,13 +83,13 @@ def chapter3_panel(dt: float = 1e-4, car=None) -> Panel:
     """Chapter 3 panel: Section 3.4.2 bridge, settlement and roughness (Figs. 3.7-3.18)."""
     cache = {}                                    # modal bases, see thesis.chapter3_crossing
 
-    def draw(fig, mode, magnitude, v, road_class, seed):
+    def draw(fig, settlement_case, magnitude, v, road_class, seed):
         road = _road(road_class, 36.0, seed)
-        r = chapter3_crossing(mode, float(v), road=road, dt=dt, settlement=max(magnitude, 1e-9),
-                                     keep=True, modes_cache=cache, car=car)
-        r0 = chapter3_crossing("No", float(v), road=road, dt=dt, keep=True, modes_cache=cache, car=car)
+        r = chapter3_crossing(settlement_case, float(v), road=road, dt=dt, settlement=max(magnitude, 1e-9),
+                                     keep=True, tables_cache=cache, car=car)
+        r0 = chapter3_crossing("No", float(v), road=road, dt=dt, keep=True, tables_cache=cache, car=car)
         axes = fig.subplots(1, 3)
-        for rr, lab, st in ((r0, "no settlement", ":"), (r, f"{mode}, {1e3 * magnitude:.0f} mm", "-")):
+        for rr, lab, st in ((r0, "no settlement", ":"), (r, f"{settlement_case}, {1e3 * magnitude:.0f} mm", "-")):
             axes[0].plot(rr["t"], rr["a"], st, label=lab)
             axes[1].plot(rr["x_front"], rr["F_front"] / 1e4, st, label=lab)
             axes[2].plot(rr["x_if"], rr["IF_x"], st, marker="o", ms=3, mfc="none", label=lab)
@@ -101,7 +101,7 @@ def chapter3_panel(dt: float = 1e-4, car=None) -> Panel:
             ax.legend(fontsize=8)
 
     return Panel(draw, [
-        Control.choice("mode", "settled", "Left", ["Left", "Center"]),
+        Control.choice("settlement_case", "settled", "Left", ["Left", "Center"]),
         Control.slider("magnitude", "settl. m", 0.072, 0.0, 0.072, 0.006, fmt=".3f"),
         Control.slider("v", "speed m/s", 30.0, 10.0, 40.0, 5.0),
         Control.choice("road_class", "road", "S", ["S", "A", "B", "C"]),
@@ -124,7 +124,7 @@ def chapter4_panel(dt: float = 1e-4, n_modes: int = 10, levels=thesis.CH4_LEVELS
             f, A = amplitude_spectrum(r.vehicle_acceleration, r.dt)
             ax.plot(f, A, styles.get(lv, "-"), lw=2.5 if lv == level else 1.2, label=f"P - {lv}%")
         ax.set(xlim=(0, max(3 * freq, 4.0)), xlabel="frequency [Hz]", ylabel="amplitude [m/s$^2$]",
-               title=f"quarter car {mass:.3g} kg, {freq:.2f} Hz at {v:g} m/s, road {road_class} (seed {seed})")
+               title=f"quarter car {mass:.0f} kg, {freq:.2f} Hz at {v:g} m/s, road {road_class} (seed {seed})")
         ax.grid(True)
         ax.legend(fontsize=8)
 

@@ -25,15 +25,15 @@ from .params import (
 )
 
 
-def chapter3_crossing(mode: str = "No", speed: float = 30.0, road=None, dt: float = 1e-4,
+def chapter3_crossing(settlement_case: str = "No", speed: float = 30.0, road=None, dt: float = 1e-4,
                       continuous: bool = True, settlement: float = CH3_SETTLEMENT, x_if=None,
-                      keep: bool = False, modes_cache: dict | None = None, car=None) -> dict:
+                      keep: bool = False, tables_cache: dict | None = None, car=None) -> dict:
     """One Chapter 3 crossing and its summary.
 
     Parameters
     ----------
-    mode : {"No", "Left", "Center"}
-        Settlement mode (Fig. 3.7): none, left support, centre support.
+    settlement_case : {"No", "Left", "Center"}
+        Settlement case (Fig. 3.7): none, left support, centre support.
     road : None or RoadProfile or class letter
     continuous : bool
         False: two simply supported spans (Section 3.4.3.4).
@@ -49,11 +49,11 @@ def chapter3_crossing(mode: str = "No", speed: float = 30.0, road=None, dt: floa
     F_front_min/max, F_rear_min/max (N); with keep: t, x_front, wA, wB, a,
     F_front, F_rear (every 10th step).
     """
-    if mode not in SETTLEMENT_SUPPORT:
-        raise ValueError(f"mode must be one of {sorted(SETTLEMENT_SUPPORT)}, got {mode!r}")
-    sup = SETTLEMENT_SUPPORT[mode]
+    if settlement_case not in SETTLEMENT_SUPPORT:
+        raise ValueError(f"settlement_case must be one of {sorted(SETTLEMENT_SUPPORT)}, got {settlement_case!r}")
+    sup = SETTLEMENT_SUPPORT[settlement_case]
     bridge = chapter3_bridge(settlement=None if sup is None else {sup: settlement}, continuous=continuous)
-    cache = {} if modes_cache is None else modes_cache
+    cache = {} if tables_cache is None else tables_cache
     key = repr(bridge)
     if key not in cache:
         cache[key] = Precomputation(modal_analysis(bridge, 10, "ritz", n_functions=RITZ_FUNCTIONS["Table 3.1"]))
@@ -72,28 +72,28 @@ def chapter3_crossing(mode: str = "No", speed: float = 30.0, road=None, dt: floa
     return out
 
 
-def roughness_monte_carlo(seeds, classes=("A", "B", "C"), modes=("No", "Left", "Center"),
+def roughness_monte_carlo(seeds, classes=("A", "B", "C"), settlement_cases=("No", "Left", "Center"),
                           speeds=(30.0, 40.0), dt: float = 1e-4, settlement: float = CH3_SETTLEMENT,
                           progress=None) -> dict:
     """Impact factors at A and B over many roughness realizations.
 
     Returns arrays ``IF_A``, ``IF_B`` of shape (n_classes, n_modes, n_speeds,
-    n_seeds) plus the axes ``seeds``, ``classes``, ``modes``, ``speeds``.
+    n_seeds) plus the axes ``seeds``, ``classes``, ``settlement_cases``, ``speeds``.
     """
-    seeds, classes, modes, speeds = list(seeds), list(classes), list(modes), list(speeds)
+    seeds, classes, cases, speeds = list(seeds), list(classes), list(settlement_cases), list(speeds)
     cache = {}
-    IF_A = np.zeros((len(classes), len(modes), len(speeds), len(seeds)))
+    IF_A = np.zeros((len(classes), len(cases), len(speeds), len(seeds)))
     IF_B = np.zeros_like(IF_A)
-    rows = sweep(lambda seed, ci, mi, si: chapter3_crossing(modes[mi], speeds[si], RoadProfile(classes[ci], 36.0, seed=seed),
-                                                             dt=dt, settlement=settlement, x_if=[], modes_cache=cache),
-                 {"seed": seeds, "ci": range(len(classes)), "mi": range(len(modes)), "si": range(len(speeds))},
+    rows = sweep(lambda seed, ci, mi, si: chapter3_crossing(cases[mi], speeds[si], RoadProfile(classes[ci], 36.0, seed=seed),
+                                                             dt=dt, settlement=settlement, x_if=[], tables_cache=cache),
+                 {"seed": seeds, "ci": range(len(classes)), "mi": range(len(cases)), "si": range(len(speeds))},
                  progress=progress, desc="roughness Monte Carlo")
     for r in rows:
         k = seeds.index(r["seed"])
         IF_A[r["ci"], r["mi"], r["si"], k] = r["result"]["IF_A"]
         IF_B[r["ci"], r["mi"], r["si"], k] = r["result"]["IF_B"]
     return {"IF_A": IF_A, "IF_B": IF_B, "seeds": np.array(seeds), "classes": np.array(classes),
-            "modes": np.array(modes), "speeds": np.array(speeds)}
+            "settlement_cases": np.array(cases), "speeds": np.array(speeds)}
 
 
 def quarter_car_spectra(seeds, cases=range(1, 9), speeds=(10.0, 30.0), classes=("A", "B", "C"),

@@ -149,13 +149,13 @@ TABLE_3_2_COLUMNS = ("acceleration min [m/s^2]", "acceleration max [m/s^2]", "ac
 _SETTLEMENT_MODES = {"No": None, "Left": {0: 0.072}, "Center": {1: 0.072}}
 
 
-def table_3_2_cells(car=None, speed: float = 30.0, dt: float = 1e-4, modes_cache=None) -> dict:
+def table_3_2_cells(car=None, speed: float = 30.0, dt: float = 1e-4, tables_cache=None) -> dict:
     """Reproduce the 7 cells of each Table 3.2 row with `car` (default thesis half-car).
 
     Returns {settlement mode: tuple of 7 floats in the units of TABLE_3_2}.
     """
     car = car or half_car()
-    cache = {} if modes_cache is None else modes_cache
+    cache = {} if tables_cache is None else tables_cache
     out = {}
     for name, settle in _SETTLEMENT_MODES.items():
         bridge = chapter3_bridge(settlement=settle)
