@@ -8,7 +8,8 @@ parameter sets, tables and studies live in :mod:`bvi_lib.thesis`.
 from . import cache, thesis
 from .bridge import Bridge, G, Prestress
 from .cache import cached
-from .metrics import amplitude_spectrum, detectability, extremes, impact_factor, rms, spectral_peak
+from .metrics import (amplitude_spectrum, detectability, extremes, impact_factor, peak_statistics, rms,
+                      spectral_peak)
 from .modal import ModalBasis, modal_analysis
 from .precompute import Precomputation
 from .report import compare
@@ -29,7 +30,7 @@ from .tables import read_table
 from .vehicles import HalfCar, MovingForce, QuarterCar, RigidBar
 
 __all__ = [
-    "G", "Bridge", "Prestress", "cached", "amplitude_spectrum", "detectability", "extremes", "impact_factor",
+    "G", "Bridge", "Prestress", "cached", "amplitude_spectrum", "detectability", "extremes", "impact_factor", "peak_statistics",
     "rms", "spectral_peak", "ModalBasis", "modal_analysis", "Precomputation", "compare", "effective_rigidity",
     "ISO_CLASSES", "RoadProfile", "ConvergenceError", "SimulationResult", "simulate", "beam_column_deflection",
     "gravity_deflection", "initial_deflection", "prestress_camber", "settlement_deflection",

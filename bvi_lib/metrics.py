@@ -23,6 +23,8 @@ the frequency resolution.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from .checks import check_array, check_choice, check_number, check_positions, check_real
@@ -153,3 +155,58 @@ def detectability(S: np.ndarray, lo: int = 0, hi: int = -1) -> np.ndarray:
     var = 0.5 * (np.mean(np.sum((a - mu_a[..., None, :]) ** 2, axis=-1), axis=-1)
                  + np.mean(np.sum((b - mu_b[..., None, :]) ** 2, axis=-1), axis=-1))
     return sep / np.sqrt(var)
+
+
+@dataclass(frozen=True)
+class PeakStatistics:
+    """Spectral peaks of many realizations of one spectrum (Table 4.3 style).
+
+    Attributes
+    ----------
+    frequencies, amplitudes : ndarray, shape (n_realizations,)
+        Peak frequency (Hz) and amplitude of each realization
+        (:func:`spectral_peak` over the whole band).
+    df : float
+        Line spacing (Hz).
+    f_mode : float
+        The most frequent peak line (Hz); ties go to the lower line.
+    share : float
+        Fraction of realizations peaking on `f_mode`.
+    """
+
+    frequencies: np.ndarray
+    amplitudes: np.ndarray
+    df: float
+    f_mode: float
+    share: float
+
+    @property
+    def n(self) -> int:
+        return self.frequencies.size
+
+    def median(self) -> float:
+        return float(np.median(self.amplitudes))
+
+    def percentile(self, q) -> float:
+        """The q-th percentile of the peak amplitudes."""
+        return float(np.percentile(self.amplitudes, q))
+
+    def rank_of(self, amplitude: float) -> float:
+        """Percentage of realizations whose peak amplitude is <= `amplitude`."""
+        return float(100 * np.mean(self.amplitudes <= amplitude))
+
+    def within_bin(self, f: float) -> float:
+        """Fraction of realizations whose peak lies within one line (x 1.01) of `f`."""
+        return float(np.mean(np.abs(self.frequencies - f) <= self.df * 1.01))
+
+
+def peak_statistics(f, S) -> PeakStatistics:
+    """:class:`PeakStatistics` of spectra `S` (n_realizations, n_f) on the lines `f` (n_f,)."""
+    f, S = check_array("f", f), check_array("S", S, ndim=2)
+    if S.shape[1] != f.size:
+        raise ValueError(f"S must have one column per frequency line ({f.size}), got shape {S.shape}")
+    df = f[1] - f[0]
+    peaks = np.array([spectral_peak(f, s) for s in S])
+    vals, counts = np.unique(np.round(peaks[:, 0] / df).astype(int), return_counts=True)
+    return PeakStatistics(peaks[:, 0], peaks[:, 1], float(df), float(vals[np.argmax(counts)] * df),
+                          float(counts.max() / len(peaks)))

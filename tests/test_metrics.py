@@ -53,3 +53,30 @@ def test_detectability_index_on_synthetic_truth():
     assert bvi.detectability(S[::-1]) == pytest.approx(d, rel=0.03)
     S_same = np.stack([rng.normal(0, 1, (n_seeds, n_f))] * 2)
     assert bvi.detectability(S_same) < 0.01
+
+
+def test_peak_statistics_on_synthetic_spectra():
+    """Peaks of known spectra: realizations peaking on lines 3, 3, 5 give f_mode = line 3, share 2/3."""
+    f = np.arange(10) * 0.5
+    S = np.zeros((3, 10))
+    S[0, 3], S[1, 3], S[2, 5] = 1.0, 2.0, 4.0
+    ps = bvi.peak_statistics(f, S)
+    assert ps.f_mode == 1.5 and ps.share == pytest.approx(2 / 3) and ps.n == 3
+    np.testing.assert_array_equal(ps.frequencies, [1.5, 1.5, 2.5])
+    np.testing.assert_array_equal(ps.amplitudes, [1.0, 2.0, 4.0])
+    assert ps.median() == 2.0 and ps.rank_of(2.0) == pytest.approx(200 / 3)
+    assert ps.within_bin(2.0) == 1.0 and ps.within_bin(0.5) == 0.0
+    with pytest.raises(ValueError, match="one column per frequency"):
+        bvi.peak_statistics(f, S[:, :5])
+
+
+def test_quarter_car_spectra_result_round_trips_and_indexes():
+    """QuarterCarSpectra: to_arrays/from_arrays round trip (the cache format) and named access."""
+    qc = thesis.quarter_car_spectra([0, 1], cases=[1], speeds=(30.0,), classes=("A", "B"), levels=(60, 100),
+                                    dt=1e-3, fmax=5.0, progress=False)
+    again = thesis.QuarterCarSpectra.from_arrays(qc.to_arrays())
+    f, S = again.of(1, 30.0, "B", 100)
+    assert S.shape == (2, f.size) and np.array_equal(S, qc.spectra[0][0, 1, 1])
+    assert qc.detectability(30.0).shape == (1, 2)
+    with pytest.raises(ValueError, match="speed 10.0 is not in this sweep"):
+        qc.of(1, 10.0, "A", 60)

@@ -3,9 +3,11 @@ roughness Monte Carlo of Chapter 3 and the quarter-car spectra of Chapter 4
 over road realizations (seeds recorded in the results)."""
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
-from ..metrics import amplitude_spectrum, rms
+from ..metrics import amplitude_spectrum, detectability, rms
 from ..modal import modal_analysis
 from ..precompute import Precomputation
 from ..road import ISO_CLASSES, RoadProfile
@@ -97,7 +99,7 @@ def roughness_monte_carlo(seeds, classes=("A", "B", "C"), settlement_cases=("No"
 
 
 def quarter_car_spectra(seeds, cases=range(1, 9), speeds=(10.0, 30.0), classes=("A", "B", "C"),
-                        levels=CH4_LEVELS, dt: float = 1e-4, fmax: float = 20.0, progress=None) -> dict:
+                        levels=CH4_LEVELS, dt: float = 1e-4, fmax: float = 20.0, progress=None) -> "QuarterCarSpectra":
     """Amplitude spectra of the quarter-car accelerations of Section 4.4.4
     over many roughness realizations.
 
@@ -109,9 +111,7 @@ def quarter_car_spectra(seeds, cases=range(1, 9), speeds=(10.0, 30.0), classes=(
 
     Returns
     -------
-    dict with, for each speed index i: ``f{i}`` (n_f,) Hz and ``S{i}`` of
-    shape (n_cases, n_classes, n_levels, n_seeds, n_f) amplitudes (m/s^2),
-    ``smooth{i}`` (n_cases, n_levels, n_f) smooth-road spectra; and the axes.
+    QuarterCarSpectra
     """
     seeds, cases, speeds, classes, levels = (list(a) for a in (seeds, cases, speeds, classes, levels))
     scale = [np.sqrt(ISO_CLASSES[c] / ISO_CLASSES["A"]) for c in classes]
@@ -119,8 +119,7 @@ def quarter_car_spectra(seeds, cases=range(1, 9), speeds=(10.0, 30.0), classes=(
     modes = {lv: Precomputation(modal_analysis(b, 10, "ritz", n_functions=RITZ_FUNCTIONS["Table 4.1"]))
              for lv, b in bridges.items()}
     cars = {c: table_4_2_quarter_car(c) for c in cases}
-    out = {"seeds": np.array(seeds), "cases": np.array(cases), "speeds": np.array(speeds),
-           "classes": np.array(classes), "levels": np.array(levels)}
+    freqs, spectra, smooth_spectra = [], [], []
     for i, v in enumerate(speeds):
         smooth = {}
         for c in cases:
@@ -138,7 +137,76 @@ def quarter_car_spectra(seeds, cases=range(1, 9), speeds=(10.0, 30.0), classes=(
             a0 = smooth[(cases[r["ci"]], levels[r["li"]])]
             for k, s in enumerate(scale):
                 S[r["ci"], k, r["li"], seeds.index(r["seed"])] = amplitude_spectrum(a0 + s * r["result"], dt)[1][keep]
-        out[f"f{i}"] = f[keep]
-        out[f"S{i}"] = S
-        out[f"smooth{i}"] = np.array([[amplitude_spectrum(smooth[(c, lv)], dt)[1][keep] for lv in levels] for c in cases])
-    return out
+        freqs.append(f[keep])
+        spectra.append(S)
+        smooth_spectra.append(np.array([[amplitude_spectrum(smooth[(c, lv)], dt)[1][keep] for lv in levels]
+                                        for c in cases]))
+    return QuarterCarSpectra(np.array(seeds), np.array(cases), np.array(speeds), np.array(classes),
+                             np.array(levels), tuple(freqs), tuple(spectra), tuple(smooth_spectra))
+
+
+@dataclass(frozen=True)
+class QuarterCarSpectra:
+    """Amplitude spectra of the quarter-car body accelerations of Section 4.4.4
+    over road realizations (:func:`quarter_car_spectra`).
+
+    Attributes
+    ----------
+    seeds : ndarray of int, shape (n_seeds,)
+        Road seeds (``RoadProfile("A", 60.0, seed)``, scaled to B and C).
+    cases, speeds, classes, levels : ndarray
+        Table 4.2 cases, speeds (m/s), ISO classes, prestress levels (%).
+    frequencies : tuple of ndarray, one per speed, shape (n_f,)
+        Frequency lines (Hz); the bin width is v / L of the crossing.
+    spectra : tuple of ndarray, one per speed, shape (n_cases, n_classes, n_levels, n_seeds, n_f)
+        Amplitude spectra (m/s^2) on the rough roads.
+    smooth : tuple of ndarray, one per speed, shape (n_cases, n_levels, n_f)
+        Spectra on the smooth road.
+    """
+
+    seeds: np.ndarray
+    cases: np.ndarray
+    speeds: np.ndarray
+    classes: np.ndarray
+    levels: np.ndarray
+    frequencies: tuple
+    spectra: tuple
+    smooth: tuple
+
+    def _index(self, name, values, value):
+        hits = np.flatnonzero(np.asarray(values) == value)
+        if hits.size != 1:
+            raise ValueError(f"{name} {value!r} is not in this sweep; available: {list(values)}")
+        return int(hits[0])
+
+    def speed_index(self, speed) -> int:
+        return self._index("speed", self.speeds, speed)
+
+    def of(self, case, speed, road_class, level) -> tuple:
+        """``(f, S)``: frequencies (n_f,) and spectra (n_seeds, n_f) of one cell."""
+        si = self.speed_index(speed)
+        ci = self._index("case", self.cases, case)
+        ki = self._index("road_class", self.classes, road_class)
+        li = self._index("level", self.levels, level)
+        return self.frequencies[si], self.spectra[si][ci, ki, li]
+
+    def detectability(self, speed, lo: int = 0, hi: int = -1) -> np.ndarray:
+        """:func:`bvi_lib.metrics.detectability` at one speed, shape (n_cases, n_classes)."""
+        return detectability(self.spectra[self.speed_index(speed)], lo, hi)
+
+    def to_arrays(self) -> dict:
+        """Flat dict of arrays (for :func:`bvi_lib.cache.cached`)."""
+        out = {"seeds": self.seeds, "cases": self.cases, "speeds": self.speeds, "classes": self.classes,
+               "levels": self.levels}
+        for i in range(len(self.speeds)):
+            out[f"frequencies_{i}"], out[f"spectra_{i}"], out[f"smooth_{i}"] = \
+                self.frequencies[i], self.spectra[i], self.smooth[i]
+        return out
+
+    @classmethod
+    def from_arrays(cls, d: dict) -> "QuarterCarSpectra":
+        """Inverse of :meth:`to_arrays`."""
+        n = len(d["speeds"])
+        return cls(d["seeds"], d["cases"], d["speeds"], d["classes"], d["levels"],
+                   tuple(d[f"frequencies_{i}"] for i in range(n)), tuple(d[f"spectra_{i}"] for i in range(n)),
+                   tuple(d[f"smooth_{i}"] for i in range(n)))
