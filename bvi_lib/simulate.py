@@ -299,6 +299,160 @@ def check_time_step(modes: ModalBasis, dt: float, points_per_period: float = 10.
                       UserWarning, stacklevel=3)
 
 
+# ----------------------------------------------------------------------
+# The stages of a run: convoy layout, time grid, axle tables, initial state, kernel.
+@dataclass(frozen=True)
+class Convoy:
+    """The vehicles of a run assembled on one set of DOFs and axles.
+
+    Attributes
+    ----------
+    offsets : ndarray, shape (n_axles,)
+        Distance of each axle behind the convoy's front axle (m).
+    owner : ndarray of int, shape (n_axles,)
+        Vehicle index of each axle.
+    dof_offsets : ndarray of int, shape (n_vehicles,)
+        First DOF of each vehicle.
+    M, C, K : ndarray, shape (n_dof, n_dof)
+        Block-diagonal vehicle matrices (contact springs and dashpots included).
+    A : ndarray, shape (n_axles, n_dof)
+        Contact attachment vectors.
+    kc, cc, Ws : ndarray, shape (n_axles,)
+        Contact stiffness, damping and static axle loads (zero with ``weight=False``).
+    """
+
+    offsets: np.ndarray
+    owner: np.ndarray
+    dof_offsets: np.ndarray
+    M: np.ndarray
+    C: np.ndarray
+    K: np.ndarray
+    A: np.ndarray
+    kc: np.ndarray
+    cc: np.ndarray
+    Ws: np.ndarray
+
+    @property
+    def n_dof(self) -> int:
+        return self.M.shape[0]
+
+    @classmethod
+    def of(cls, systems, gap: float, weight: bool = True) -> "Convoy":
+        """Vehicles in order, `gap` metres from a rear axle to the next front axle."""
+        offsets, owner, front = [], [], 0.0
+        for i, s in enumerate(systems):
+            offsets.extend(front + s.offsets)
+            owner.extend([i] * s.n_axles)
+            front += s.length + gap
+        offsets, owner = np.asarray(offsets), np.asarray(owner)
+        nv = sum(s.n_dof for s in systems)
+        dof_off = np.cumsum([0] + [s.n_dof for s in systems])[:-1]
+        M, C, K = (np.zeros((nv, nv)) for _ in range(3))
+        A = np.zeros((offsets.size, nv))
+        kc, cc, Ws = (np.concatenate([getattr(s, f) for s in systems]) for f in ("kc", "cc", "Ws"))
+        if not weight:
+            Ws = np.zeros_like(Ws)
+        k = 0
+        for s, o in zip(systems, dof_off):
+            sl = slice(o, o + s.n_dof)
+            M[sl, sl], C[sl, sl], K[sl, sl] = s.M, s.C, s.K
+            A[k:k + s.n_axles, sl] = s.a
+            k += s.n_axles
+        return cls(offsets, owner, dof_off, M, C, K, A, kc, cc, Ws)
+
+
+def time_grid(length: float, convoy: Convoy, speed: float, dt: float, t_extra: float, n_modes: int):
+    """Times (n_steps,), axle positions x and on-bridge mask (n_steps, n_axles) of a run
+    ending when the last axle leaves the bridge (plus `t_extra`); refuses a run beyond
+    :data:`MAX_RUN_BYTES` up front."""
+    t_end = (length + convoy.offsets.max()) / speed + t_extra
+    ns = int(np.ceil(t_end / dt - 1e-9)) + 1
+    need = estimate_bytes(ns, convoy.offsets.size, n_modes, convoy.n_dof, length)
+    if need > MAX_RUN_BYTES:
+        raise ValueError(f"this run would need about {need / 2**30:.1f} GiB ({ns} steps x {convoy.offsets.size} "
+                         f"axles x {n_modes} modes, {length:g} m of interpolation grid); the limit is "
+                         f"{MAX_RUN_BYTES / 2**30:.0f} GiB: raise dt (now {dt:g} s), shorten t_extra "
+                         f"(now {t_extra:g} s) or the bridge, or keep fewer modes")
+    t = np.arange(ns) * dt
+    x = speed * t[:, None] - convoy.offsets[None, :]
+    return t, x, (x >= 0) & (x <= length)
+
+
+def axle_tables(tables: Precomputation, road, initial: str, x, on, speed: float, dt: float, offsets):
+    """What the kernels read under every axle at every step.
+
+    Returns
+    -------
+    phi, dphi : ndarray, shape (n_steps, n_axles, n_modes)
+        Mode values and slopes (zero off the bridge).
+    u0, du0 : ndarray, shape (n_steps, n_axles)
+        Road elevation without the dynamic deflection (initial deflection +
+        roughness; off the bridge, the level of the bridge end) and its time rate.
+    """
+    L = tables.bridge.length
+    profile = tables.profile(road, initial)
+    phi, dphi = tables.axle_modes(x, on, (speed, dt, x.shape[0], tuple(offsets)))
+    u0 = np.zeros(x.shape)
+    du0 = np.zeros_like(u0)
+    u_in, _ = profile(np.array([0.0]))
+    u_out, _ = profile(np.array([L]))
+    for kk in range(x.shape[1]):
+        m = on[:, kk]
+        u, du = profile(x[m, kk])
+        u0[m, kk], du0[m, kk] = u, speed * du
+        u0[~m & (x[:, kk] < 0), kk] = u_in[0]
+        u0[~m & (x[:, kk] > L), kk] = u_out[0]
+    return phi, dphi, u0, du0
+
+
+def initial_state(convoy: Convoy, n_modes: int, phi0, u00, du00):
+    """Bridge at rest, vehicles in static equilibrium on the approach: X0, X0', X0''
+    each of shape (n_modes + n_dof,)."""
+    nb, nv = n_modes, convoy.n_dof
+    A, kc, cc = convoy.A, convoy.kc, convoy.cc
+    X0 = np.zeros(nb + nv)
+    Xd0 = np.zeros_like(X0)
+    Xdd0 = np.zeros_like(X0)
+    with np.errstate(over="ignore", invalid="ignore"):
+        if nv:
+            X0[nb:] = np.linalg.solve(convoy.K, A.T @ (kc * u00))
+            Xdd0[nb:] = np.linalg.solve(convoy.M, A.T @ (kc * u00 + cc * du00) - convoy.K @ X0[nb:])
+        F0 = kc * (A @ X0[nb:] - u00) - cc * du00 - convoy.Ws
+        Xdd0[:nb] = phi0.T @ F0
+    if not (np.all(np.isfinite(X0)) and np.all(np.isfinite(Xdd0))):
+        raise ConvergenceError("the simulation diverged at t = 0 (non-finite initial state: "
+                               "check the road profile and the vehicle parameters)")
+    return X0, Xd0, Xdd0
+
+
+def run_kernel(scheme, modes, convoy: Convoy, phi, dphi, u0, du0, speed, dt, X0, Xd0, Xdd0, tol, max_iter, t):
+    """Time stepping (:mod:`bvi_lib.newmark`); the histories q, qd, qdd, Z, Zd, Zdd, F
+    and the iterations per step, or ConvergenceError saying where and why."""
+    ns, na, nb = phi.shape
+    nv = convoy.n_dof
+    out = dict(q=np.zeros((ns, nb)), qd=np.zeros((ns, nb)), qdd=np.zeros((ns, nb)),
+               Z=np.zeros((ns, nv)), Zd=np.zeros((ns, nv)), Zdd=np.zeros((ns, nv)), F=np.zeros((ns, na)))
+    iters = np.ones(ns, dtype=np.int64)
+    args = (modes.omega**2, 2 * modes.bridge.zeta * modes.omega, convoy.M, convoy.C, convoy.K, convoy.A,
+            convoy.kc, convoy.cc, convoy.Ws, phi, dphi, u0, du0, speed, newmark.newmark_constants(dt), X0, Xd0, Xdd0)
+    hist = (out["q"], out["qd"], out["qdd"], out["Z"], out["Zd"], out["Zdd"], out["F"])
+    if scheme == "coupled":
+        status, step = newmark.run_coupled(*args, *hist)
+    else:
+        status, step = newmark.run_iterative(*args, float(tol), 1e-9, int(max_iter), *hist, iters)
+    hint = "; the coupled scheme solves the same equations without iterating: use scheme='coupled'"
+    if status == newmark.DIVERGED:
+        raise ConvergenceError(f"the simulation diverged at t = {t[step]:.6g} s (step {step})"
+                               + (" (the vehicle-bridge iteration)" + hint if scheme == "iterative" else ""))
+    if status == newmark.NOT_CONVERGED:
+        raise ConvergenceError(
+            f"the iterative scheme did not converge to tol = {tol:g} within {max_iter} iterations "
+            f"at t = {t[step]:.6g} s (step {step}): contact forces, bridge state and equilibrium must all "
+            f"settle; reduce dt or raise max_iter, or (stiff tires, a vehicle heavy against the bridge)" + hint)
+    return out, iters
+
+
+
 def simulate(bridge, vehicles, speed: float = 20.0, dt: float = 1e-4, n_modes: int = 10,
              method: str = "ritz", road=None, scheme: str = "coupled", gap: float = 10.0,
              t_extra: float = 0.0, tol: float = 0.01, max_iter: int = 50,
@@ -367,96 +521,15 @@ def simulate(bridge, vehicles, speed: float = 20.0, dt: float = 1e-4, n_modes: i
         warnings.warn(f"speed = {speed:g} m/s ({3.6 * speed:.0f} km/h) is beyond any road vehicle's; "
                       "is it in km/h instead of m/s?", UserWarning, stacklevel=2)
 
-    # convoy geometry
-    offsets, owner, front = [], [], 0.0
-    for i, s in enumerate(systems):
-        offsets.extend(front + s.offsets)
-        owner.extend([i] * s.n_axles)
-        front += s.length + gap
-    offsets, owner = np.asarray(offsets), np.asarray(owner)
-    nv = sum(s.n_dof for s in systems)
-    dof_off = np.cumsum([0] + [s.n_dof for s in systems])[:-1]
-    Mv, Cv, Kv = (np.zeros((nv, nv)) for _ in range(3))
-    A = np.zeros((offsets.size, nv))
-    kc, cc, Ws = (np.concatenate([getattr(s, f) for s in systems]) for f in ("kc", "cc", "Ws"))
-    if not v_["weight"]:
-        Ws = np.zeros_like(Ws)
-    k = 0
-    for s, o in zip(systems, dof_off):
-        sl = slice(o, o + s.n_dof)
-        Mv[sl, sl], Cv[sl, sl], Kv[sl, sl] = s.M, s.C, s.K
-        A[k:k + s.n_axles, sl] = s.a
-        k += s.n_axles
-
-    # time grid and axle positions
-    t_end = (L + offsets.max()) / speed + t_extra
-    ns = int(np.ceil(t_end / dt - 1e-9)) + 1
-    need = estimate_bytes(ns, offsets.size, modes.n_modes, nv, L)
-    if need > MAX_RUN_BYTES:
-        raise ValueError(f"this run would need about {need / 2**30:.1f} GiB ({ns} steps x {offsets.size} axles x "
-                         f"{modes.n_modes} modes, {L:g} m of interpolation grid); the limit is "
-                         f"{MAX_RUN_BYTES / 2**30:.0f} GiB: raise dt (now {dt:g} s), shorten t_extra "
-                         f"(now {t_extra:g} s) or the bridge, or keep fewer modes")
-    t = np.arange(ns) * dt
-    x = speed * t[:, None] - offsets[None, :]
-    on = (x >= 0) & (x <= L)
-
-    # precomputed mode values and road under the axles
+    convoy = Convoy.of(systems, gap, v_["weight"])
+    t, x, on = time_grid(L, convoy, speed, dt, t_extra, modes.n_modes)
     rfun = road_function(road, L)
-    profile = tables.profile(rfun, initial)
-    nb = modes.n_modes
-    phi, dphi = tables.axle_modes(x, on, (speed, dt, ns, tuple(offsets)))
-    u0 = np.zeros((ns, offsets.size))
-    du0 = np.zeros_like(u0)
-    u_in, _ = profile(np.array([0.0]))
-    u_out, _ = profile(np.array([L]))
-    for kk in range(offsets.size):
-        m = on[:, kk]
-        u, du = profile(x[m, kk])
-        u0[m, kk], du0[m, kk] = u, speed * du
-        u0[~m & (x[:, kk] < 0), kk] = u_in[0]
-        u0[~m & (x[:, kk] > L), kk] = u_out[0]
-
-    # initial state: bridge at rest, vehicles in static equilibrium on the approach
-    X0 = np.zeros(nb + nv)
-    Xd0 = np.zeros_like(X0)
-    Xdd0 = np.zeros_like(X0)
-    with np.errstate(over="ignore", invalid="ignore"):
-        if nv:
-            X0[nb:] = np.linalg.solve(Kv, A.T @ (kc * u0[0]))
-            Xdd0[nb:] = np.linalg.solve(Mv, A.T @ (kc * u0[0] + cc * du0[0]) - Kv @ X0[nb:])
-        F0 = kc * (A @ X0[nb:] - u0[0]) - cc * du0[0] - Ws
-        Xdd0[:nb] = phi[0].T @ F0
-    if not (np.all(np.isfinite(X0)) and np.all(np.isfinite(Xdd0))):
-        raise ConvergenceError("the simulation diverged at t = 0 (non-finite initial state: "
-                               "check the road profile and the vehicle parameters)")
-
-    out = dict(q=np.zeros((ns, nb)), qd=np.zeros((ns, nb)), qdd=np.zeros((ns, nb)),
-               Z=np.zeros((ns, nv)), Zd=np.zeros((ns, nv)), Zdd=np.zeros((ns, nv)),
-               F=np.zeros((ns, offsets.size)))
-    iters = np.ones(ns, dtype=np.int64)
-    consts = newmark.newmark_constants(dt)
-    args = (modes.omega**2, 2 * bridge.zeta * modes.omega, Mv, Cv, Kv, A, kc, cc, Ws,
-            phi, dphi, u0, du0, speed, consts, X0, Xd0, Xdd0)
-    if scheme == "coupled":
-        status, step = newmark.run_coupled(*args, out["q"], out["qd"], out["qdd"], out["Z"],
-                                           out["Zd"], out["Zdd"], out["F"])
-    else:
-        status, step = newmark.run_iterative(*args, float(tol), 1e-9, int(max_iter), out["q"],
-                                             out["qd"], out["qdd"], out["Z"], out["Zd"],
-                                             out["Zdd"], out["F"], iters)
-    hint = "; the coupled scheme solves the same equations without iterating: use scheme='coupled'"
-    if status == newmark.DIVERGED:
-        raise ConvergenceError(f"the simulation diverged at t = {t[step]:.6g} s (step {step})"
-                               + (" (the vehicle-bridge iteration)" + hint if scheme == "iterative" else ""))
-    if status == newmark.NOT_CONVERGED:
-        raise ConvergenceError(
-            f"the iterative scheme did not converge to tol = {tol:g} within {max_iter} iterations "
-            f"at t = {t[step]:.6g} s (step {step}): contact forces, bridge state and equilibrium must all "
-            f"settle; reduce dt or raise max_iter, or (stiff tires, a vehicle heavy against the bridge)" + hint)
+    phi, dphi, u0, du0 = axle_tables(tables, rfun, initial, x, on, speed, dt, convoy.offsets)
+    X0, Xd0, Xdd0 = initial_state(convoy, modes.n_modes, phi[0], u0[0], du0[0])
+    out, iters = run_kernel(scheme, modes, convoy, phi, dphi, u0, du0, speed, dt, X0, Xd0, Xdd0, tol, max_iter, t)
     return SimulationResult(time=t, speed=speed, dt=dt, bridge=bridge, modes=modes,
-                            vehicles=vlist, systems=systems, axle_offsets=offsets,
-                            axle_vehicle=owner, dof_offsets=dof_off, q=out["q"], qd=out["qd"],
+                            vehicles=vlist, systems=systems, axle_offsets=convoy.offsets,
+                            axle_vehicle=convoy.owner, dof_offsets=convoy.dof_offsets, q=out["q"], qd=out["qd"],
                             qdd=out["qdd"], Z=out["Z"], Zd=out["Zd"], Zdd=out["Zdd"],
                             contact_forces=out["F"], iterations=iters, scheme=scheme,
                             tables=tables, initial=initial, weight=v_["weight"],
