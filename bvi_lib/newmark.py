@@ -27,6 +27,12 @@ Two schemes:
     contact forces and of the modal state, and the equilibrium residual are
     all within ``tol`` (Eq. 2.20 alone passes wrong forces for stiff tires).
 
+Kernel arguments come in groups (tuples of arrays): ``bridge = (omega2,
+cb)`` the modal stiffness and damping diagonals, ``vehicle = (Mv, Cv, Kv,
+A, kc, cc, Ws)``, ``axles = (phi, dphi, u0, du0)``, the speed ``v``, the
+Newmark constants ``k``, ``state0 = (X0, Xd0, Xdd0)`` and the histories
+``out = (q, qd, qdd, Z, Zd, Zdd, F)`` that the kernel fills.
+
 Newmark constants: ``gamma = 1/2``, ``beta = 1/4`` (average acceleration),
 total (not incremental) form, so time-varying matrices are exact at
 ``t_{n+1}``.  Signs: see :mod:`bvi_lib.vehicles` and :mod:`bvi_lib.bridge`.
@@ -106,9 +112,13 @@ def _record(n, qs, qds, qdds, zs, zds, zdds, phi, dphi, A, kc, cc, Ws, u0, du0, 
 
 
 @njit(cache=True)
-def run_coupled(omega2, cb, Mv, Cv, Kv, A, kc, cc, Ws, phi, dphi, u0, du0, v, k, X0, Xd0, Xdd0,
-                q, qd, qdd, Z, Zd, Zdd, F):
+def run_coupled(bridge, vehicle, axles, v, k, state0, out):
     """Coupled scheme; fills the output arrays, returns (status, step).
+
+    The arguments are grouped as in the module docstring: ``bridge = (omega2,
+    cb)``, ``vehicle = (Mv, Cv, Kv, A, kc, cc, Ws)``, ``axles = (phi, dphi,
+    u0, du0)``, the speed ``v``, the Newmark constants ``k``, ``state0 = (X0,
+    Xd0, Xdd0)`` and ``out = (q, qd, qdd, Z, Zd, Zdd, F)``.
 
     The effective matrix of a step is ``[[D + sum_k phi_k beta_k^T, -sum_k alpha_k phi_k a_k^T],
     [-sum_k a_k beta_k^T, Kvv]]`` with ``D`` diagonal (bridge), ``Kvv`` constant (vehicles),
@@ -117,6 +127,11 @@ def run_coupled(omega2, cb, Mv, Cv, Kv, A, kc, cc, Ws, phi, dphi, u0, du0, v, k,
     Sherman-Morrison-Woodbury formula to the diagonal-plus-rank-n_axles bridge block:
     O(n_modes n_axles + n_dof_v^2 + n_axles^3) per step instead of a dense LU.
     """
+    omega2, cb = bridge
+    Mv, Cv, Kv, A, kc, cc, Ws = vehicle
+    phi, dphi, u0, du0 = axles
+    X0, Xd0, Xdd0 = state0
+    q, qd, qdd, Z, Zd, Zdd, F = out
     ns, na, nb = phi.shape
     nv = Mv.shape[0]
     a0, a1 = k[0], k[1]
@@ -389,9 +404,11 @@ def _equilibrium_ok(n, phi, kb, hb, qs, Kveff, A, kc, cc, hv, zs, u, ud, Fk, Fma
 
 
 @njit(cache=True)
-def run_iterative(omega2, cb, Mv, Cv, Kv, A, kc, cc, Ws, phi, dphi, u0, du0, v, k, X0, Xd0, Xdd0,
-                  tol, w_floor, max_iter, q, qd, qdd, Z, Zd, Zdd, F, iters):
+def run_iterative(bridge, vehicle, axles, v, k, state0, control, out, iters):
     """Iterative (uncoupled) scheme; returns (status, step).
+
+    Arguments grouped as in :func:`run_coupled`, plus ``control = (tol,
+    w_floor, max_iter)`` and ``iters`` (n_steps,) receiving the iterations.
 
     Step n+1 starts from a constant-acceleration predictor of the bridge and
     the vehicle riding on it.  One iteration (``iters`` counts them) is a
@@ -428,6 +445,12 @@ def run_iterative(omega2, cb, Mv, Cv, Kv, A, kc, cc, Ws, phi, dphi, u0, du0, v, 
     in a row while above the tolerance (iteration gain above 1: the vehicle's
     dynamic stiffness at the contacts exceeds the bridge's).
     """
+    omega2, cb = bridge
+    Mv, Cv, Kv, A, kc, cc, Ws = vehicle
+    phi, dphi, u0, du0 = axles
+    X0, Xd0, Xdd0 = state0
+    tol, w_floor, max_iter = control
+    q, qd, qdd, Z, Zd, Zdd, F = out
     ns, na, nb = phi.shape
     nv = Mv.shape[0]
     a0, a1, g0, g1 = k[0], k[1], k[6], k[7]

@@ -433,13 +433,14 @@ def run_kernel(scheme, modes, convoy: Convoy, phi, dphi, u0, du0, speed, dt, X0,
     out = dict(q=np.zeros((ns, nb)), qd=np.zeros((ns, nb)), qdd=np.zeros((ns, nb)),
                Z=np.zeros((ns, nv)), Zd=np.zeros((ns, nv)), Zdd=np.zeros((ns, nv)), F=np.zeros((ns, na)))
     iters = np.ones(ns, dtype=np.int64)
-    args = (modes.omega**2, 2 * modes.bridge.zeta * modes.omega, convoy.M, convoy.C, convoy.K, convoy.A,
-            convoy.kc, convoy.cc, convoy.Ws, phi, dphi, u0, du0, speed, newmark.newmark_constants(dt), X0, Xd0, Xdd0)
+    bridge = (modes.omega**2, 2 * modes.bridge.zeta * modes.omega)
+    vehicle = (convoy.M, convoy.C, convoy.K, convoy.A, convoy.kc, convoy.cc, convoy.Ws)
+    common = (bridge, vehicle, (phi, dphi, u0, du0), speed, newmark.newmark_constants(dt), (X0, Xd0, Xdd0))
     hist = (out["q"], out["qd"], out["qdd"], out["Z"], out["Zd"], out["Zdd"], out["F"])
     if scheme == "coupled":
-        status, step = newmark.run_coupled(*args, *hist)
+        status, step = newmark.run_coupled(*common, hist)
     else:
-        status, step = newmark.run_iterative(*args, float(tol), 1e-9, int(max_iter), *hist, iters)
+        status, step = newmark.run_iterative(*common, (float(tol), 1e-9, int(max_iter)), hist, iters)
     hint = "; the coupled scheme solves the same equations without iterating: use scheme='coupled'"
     if status == newmark.DIVERGED:
         raise ConvergenceError(f"the simulation diverged at t = {t[step]:.6g} s (step {step})"

@@ -30,13 +30,13 @@ def _run(scheme, omega_b, zeta_b, m, k, c, dt, n, x0b=1.0, x0v=0.02):
     X0 = np.array([x0b, x0v]); Xd0 = np.zeros(2)
     Xdd0 = np.array([-omega_b**2 * x0b, -k / m * x0v])
     outs = [np.zeros((n, 1)) for _ in range(6)] + [np.zeros((n, 1))]
-    args = (np.array([omega_b**2]), np.array([2 * zeta_b * omega_b]), np.array([[m]]), np.array([[c]]),
-            np.array([[k]]), A, np.array([k]), np.array([c]), np.array([0.0]), phi, dphi, u0, du0, 10.0,
-            newmark.newmark_constants(dt), X0, Xd0, Xdd0)
+    args = ((np.array([omega_b**2]), np.array([2 * zeta_b * omega_b])),
+            (np.array([[m]]), np.array([[c]]), np.array([[k]]), A, np.array([k]), np.array([c]), np.array([0.0])),
+            (phi, dphi, u0, du0), 10.0, newmark.newmark_constants(dt), (X0, Xd0, Xdd0))
     if scheme == "coupled":
-        status, _ = newmark.run_coupled(*args, *outs)
+        status, _ = newmark.run_coupled(*args, tuple(outs))
     else:
-        status, _ = newmark.run_iterative(*args, 1e-10, 1e-12, 50, *outs, np.zeros(n, dtype=np.int64))
+        status, _ = newmark.run_iterative(*args, (1e-10, 1e-12, 50), tuple(outs), np.zeros(n, dtype=np.int64))
     assert status == newmark.OK
     return outs[0][:, 0], outs[3][:, 0]
 
@@ -72,10 +72,11 @@ def test_divergence_is_reported():
     phi = np.full((n, 1, 1), 0.01); dphi = np.zeros_like(phi)
     u0 = np.full((n, 1), 1e305); du0 = np.zeros_like(u0)
     outs = [np.zeros((n, 1)) for _ in range(7)]
-    status, step = newmark.run_coupled(np.array([1.0]), np.array([0.0]), np.array([[1.0]]), np.array([[0.0]]),
-                                       np.array([[1e6]]), np.array([[1.0]]), np.array([1e6]), np.array([0.0]),
-                                       np.array([0.0]), phi, dphi, u0, du0, 1.0, newmark.newmark_constants(1e-3),
-                                       np.zeros(2), np.zeros(2), np.zeros(2), *outs)
+    status, step = newmark.run_coupled((np.array([1.0]), np.array([0.0])),
+                                       (np.array([[1.0]]), np.array([[0.0]]), np.array([[1e6]]), np.array([[1.0]]),
+                                        np.array([1e6]), np.array([0.0]), np.array([0.0])),
+                                       (phi, dphi, u0, du0), 1.0, newmark.newmark_constants(1e-3),
+                                       (np.zeros(2), np.zeros(2), np.zeros(2)), tuple(outs))
     assert status == newmark.DIVERGED and step == 1
 
 
@@ -206,11 +207,12 @@ def _coupled_sdof(mv, kv, max_iter, tol=1e-8, n=20):
     phi = np.full((n, 1, 1), 0.01); dphi = np.zeros_like(phi)
     u0 = np.zeros((n, 1)); du0 = np.zeros_like(u0)
     outs = [np.zeros((n, 1)) for _ in range(7)]
-    return newmark.run_iterative(np.array([100.0]), np.array([0.0]), np.array([[mv]]), np.array([[0.0]]),
-                                 np.array([[kv]]), np.array([[1.0]]), np.array([kv]), np.array([0.0]),
-                                 np.array([0.0]), phi, dphi, u0, du0, 1.0, newmark.newmark_constants(1e-3),
-                                 np.zeros(2), np.array([1.0, 0.0]), np.zeros(2), tol, 1e-12, max_iter,
-                                 *outs, np.zeros(n, dtype=np.int64))
+    return newmark.run_iterative((np.array([100.0]), np.array([0.0])),
+                                 (np.array([[mv]]), np.array([[0.0]]), np.array([[kv]]), np.array([[1.0]]),
+                                  np.array([kv]), np.array([0.0]), np.array([0.0])),
+                                 (phi, dphi, u0, du0), 1.0, newmark.newmark_constants(1e-3),
+                                 (np.zeros(2), np.array([1.0, 0.0]), np.zeros(2)), (tol, 1e-12, max_iter),
+                                 tuple(outs), np.zeros(n, dtype=np.int64))
 
 
 def test_kernel_reports_divergence_early():
