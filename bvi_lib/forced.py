@@ -9,13 +9,15 @@ positive; F upward positive (N).
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from .modal import ModalBasis
 from .newmark import integrate_linear, newmark_constants
 
 
-def point_load_response(modes: ModalBasis, x0: float, force, t) -> dict:
+def point_load_response(modes: ModalBasis, x0: float, force, t) -> "ModalResponse":
     """Modal Newmark response to ``F(t)`` applied at ``x0``.
 
     Parameters
@@ -30,8 +32,7 @@ def point_load_response(modes: ModalBasis, x0: float, force, t) -> dict:
 
     Returns
     -------
-    dict with ``t``, ``q``, ``qd``, ``qdd`` (n_t, n_modes); use
-    ``modes.shapes(x)`` to map to displacement / velocity / acceleration.
+    ModalResponse
     """
     t = np.asarray(t, dtype=float)
     if t.ndim != 1 or t.size < 2 or t[0] != 0.0:
@@ -50,4 +51,41 @@ def point_load_response(modes: ModalBasis, x0: float, force, t) -> dict:
     fq = W0[None, :] * F[:, None]                     # modal loads, (n_t, n_modes)
     q, qd, qdd = integrate_linear(lambda r: r / keff, lambda y: y, lambda y: c * y, fq, dt,
                                   np.zeros(w.size), np.zeros(w.size), fq[0])
-    return {"t": t, "q": q, "qd": qd, "qdd": qdd}
+    return ModalResponse(modes, t, q, qd, qdd)
+
+
+@dataclass(frozen=True)
+class ModalResponse:
+    """A bridge response in modal coordinates and the fields it makes.
+
+    Attributes
+    ----------
+    modes : ModalBasis
+    t : ndarray, shape (n_t,)
+        Time (s).
+    q, qd, qdd : ndarray, shape (n_t, n_modes)
+        Modal coordinates and their rates (relative to static equilibrium).
+    """
+
+    modes: ModalBasis
+    t: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+
+    def _field(self, coords, x):
+        scalar = np.ndim(x) == 0
+        W = self.modes.shapes(np.atleast_1d(x))                  # (n_modes, n_x)
+        return coords @ W[:, 0] if scalar else coords @ W
+
+    def displacement(self, x) -> np.ndarray:
+        """w(x, t) (m, up +): shape (n_t,) for scalar x, (n_t, n_x) otherwise."""
+        return self._field(self.q, x)
+
+    def velocity(self, x) -> np.ndarray:
+        """Velocity at x (m/s), shapes as :meth:`displacement`."""
+        return self._field(self.qd, x)
+
+    def acceleration(self, x) -> np.ndarray:
+        """Acceleration at x (m/s^2), shapes as :meth:`displacement`."""
+        return self._field(self.qdd, x)

@@ -16,6 +16,8 @@ Units SI, displacements upward positive, forces on the bridge upward positive.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import scipy.linalg as sla
 from scipy.integrate import solve_ivp
@@ -83,8 +85,7 @@ def ode_reference(bridge, vehicle, speed: float, t_eval, n_modes: int = 10, rtol
 
     Returns
     -------
-    dict with ``t`` (n_t,), ``q`` (n_t, n_modes), ``Z``, ``Zdd`` (n_t, n_dof),
-    ``mid`` (n_t,) midspan deflection, ``F`` (n_t, n_axles) contact forces.
+    ReferenceRun
     """
     sys_ = vehicle.system()
     j, omega, amp, L = _ss_modes(bridge, n_modes)
@@ -129,7 +130,47 @@ def ode_reference(bridge, vehicle, speed: float, t_eval, n_modes: int = 10, rtol
     Zdd = np.array([rhs(tt, yy)[2 * nb + nv:] for tt, yy in zip(sol.t, Y)]) if nv else np.zeros((sol.t.size, 0))
     q = Y[:, :nb]
     mid = q @ (amp * np.sin(j * np.pi / 2))
-    return {"t": sol.t, "q": q, "Z": Y[:, 2 * nb:2 * nb + nv], "Zdd": Zdd, "mid": mid, "F": F}
+    return ReferenceRun(sol.t, q, Y[:, 2 * nb:2 * nb + nv], Zdd, mid, F)
+
+
+@dataclass(frozen=True)
+class ReferenceRun:
+    """A vehicle crossing integrated independently (:func:`ode_reference`).
+
+    Attributes
+    ----------
+    t : ndarray, shape (n_t,)
+    q : ndarray, shape (n_t, n_modes)
+        Modal coordinates of the exact simply supported modes.
+    Z, Zdd : ndarray, shape (n_t, n_dof)
+        Vehicle DOFs and their accelerations (body first).
+    midspan : ndarray, shape (n_t,)
+        Midspan deflection (m, up +).
+    F : ndarray, shape (n_t, n_axles)
+        Contact forces on the bridge (N, up +).
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    Z: np.ndarray
+    Zdd: np.ndarray
+    midspan: np.ndarray
+    F: np.ndarray
+
+
+@dataclass(frozen=True)
+class PointHistory:
+    """Displacement and acceleration histories at one point (:func:`fe_direct_time_history`).
+
+    Attributes
+    ----------
+    t, w, a : ndarray, shape (n_t,)
+        Time (s), displacement (m, up +), acceleration (m/s^2).
+    """
+
+    t: np.ndarray
+    w: np.ndarray
+    a: np.ndarray
 
 
 def newmark_sdof_free(omega: float, dt: float, n_steps: int, x0: float = 1.0) -> np.ndarray:
@@ -140,14 +181,14 @@ def newmark_sdof_free(omega: float, dt: float, n_steps: int, x0: float = 1.0) ->
     return x0 * np.cos(Om * dt * np.arange(n_steps))
 
 
-def fe_direct_time_history(bridge, x0: float, force, t, x_out: float, n_el_per_span: int = 40) -> dict:
+def fe_direct_time_history(bridge, x0: float, force, t, x_out: float, n_el_per_span: int = 40) -> PointHistory:
     """Direct Newmark integration of the full finite-element model (no modal
     truncation) under a point force F(t) at ``x0`` -- the independent
     replacement for the thesis's Abaqus run of Fig. 3.6.
 
     Damping: the modal ratio ``bridge.zeta`` on *every* FE mode, i.e.
     ``C = M Phi diag(2 zeta w) Phi^T M``.  ``x0`` and ``x_out`` must be mesh
-    nodes (multiples of span / n_el_per_span).  Returns ``w``, ``a`` at x_out.
+    nodes (multiples of span / n_el_per_span).  Returns the :class:`PointHistory` at x_out.
     """
     if len(bridge.segments) != 1:
         raise ValueError("continuous bridges only")
@@ -177,4 +218,4 @@ def fe_direct_time_history(bridge, x0: float, force, t, x_out: float, n_el_per_s
     u, _, acc = integrate_linear(lambda r: sla.lu_solve(lu, r), lambda y: M @ y, lambda y: C @ y, f, dt,
                                  np.zeros(n), np.zeros(n), np.linalg.solve(M, f[0]))
     w_out, a_out = u[:, i_out], acc[:, i_out]
-    return {"t": t, "w": w_out, "a": a_out}
+    return PointHistory(t, w_out, a_out)

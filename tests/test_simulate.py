@@ -42,9 +42,9 @@ def test_verification_vehicles_against_ode_reference(case):
     res = bvi.simulate(bridge, veh, speed=v, dt=1e-4, n_modes=5)
     ref = reference.ode_reference(bridge, veh, v, res.time[::10], n_modes=5)
     w = res.bridge_displacement(bridge.length / 2)[::10]
-    assert np.max(np.abs(w - ref["mid"])) < 0.005 * np.max(np.abs(ref["mid"]))
+    assert np.max(np.abs(w - ref.midspan)) < 0.005 * np.max(np.abs(ref.midspan))
     a = res.vehicle_acceleration[::10]
-    assert np.max(np.abs(a - ref["Zdd"][:, 0])) < 0.01 * np.max(np.abs(ref["Zdd"][:, 0]))
+    assert np.max(np.abs(a - ref.Zdd[:, 0])) < 0.01 * np.max(np.abs(ref.Zdd[:, 0]))
     if case == "ref6":
         # the static midspan deflection P L^3 / 48 EI bounds the order of the response
         ws = 76800 * bvi.G * 40.0**3 / (48 * 1.27e11)
@@ -207,3 +207,20 @@ def test_superposition_of_excitation_sources():
     a = full.vehicle_acceleration
     np.testing.assert_allclose(a, smooth.vehicle_acceleration + 4 * rough.vehicle_acceleration,
                                atol=1e-7 * np.abs(a).max())
+
+
+def test_point_load_response_settles_to_the_modal_static_deflection():
+    """A constant point force on a damped bridge (zeta = 0.3): the Newmark response
+    (forced.point_load_response) settles to the modal static solution
+    sum_i W_i(x0) W_i(x) F / omega_i^2 (statics.static_deflection with the same modes)."""
+    from bvi_lib.forced import point_load_response
+
+    bridge = bvi.Bridge(spans=[18.0, 18.0], EI=3.2448e9, m=2052.0, zeta=0.3)
+    modes = bvi.modal_analysis(bridge, 6, n_functions=12)
+    t = np.arange(0.0, 20.0, 2e-3)
+    r = point_load_response(modes, 9.0, np.full(t.size, -9e4), t)
+    x = np.array([5.0, 9.0, 27.0])
+    static = bvi.static_deflection(bridge, x, [9.0], [-9e4], modes)
+    np.testing.assert_allclose(r.displacement(x)[-1], static, rtol=1e-6, atol=1e-12)
+    assert r.displacement(9.0).shape == t.shape and r.acceleration(x).shape == (t.size, 3)
+    assert abs(r.acceleration(9.0)[-1]) < 1e-6 * abs(r.acceleration(9.0)).max()
