@@ -6,8 +6,7 @@ import numpy as np
 import pytest
 
 import bvi_lib as bvi
-from bvi_lib import thesis
-from bvi_lib import reference
+from bvi_lib import reference, thesis
 
 # Green & Cebon (Ref. [6]), thesis Section 2.4.2
 REF6 = dict(spans=[40.0], EI=1.27e11, m=12000.0, zeta=0.02)
@@ -177,7 +176,8 @@ def test_roughness_class_scaling_of_vehicle_response():
     (dict(gap=0.0), ValueError, "gap"),
     (dict(road="Z"), ValueError, "road_class"),
     (dict(road=lambda x: np.full_like(x, np.nan)), ValueError, "non-finite"),
-    (dict(road=lambda x: np.full_like(x, 1e305)), bvi.ConvergenceError, "diverged"),
+    pytest.param(dict(road=lambda x: np.full_like(x, 1e305)), bvi.ConvergenceError, "diverged",
+                 marks=pytest.mark.filterwarnings("ignore:the road callable reaches")),   # warned, then diverges
     (dict(scheme="iterative", tol=1e-14, max_iter=1), bvi.ConvergenceError, "did not converge"),
 ])
 def test_bad_input(kw, exc, match):
@@ -215,7 +215,8 @@ def test_point_load_response_settles_to_the_modal_static_deflection():
     sum_i W_i(x0) W_i(x) F / omega_i^2 (statics.static_deflection with the same modes)."""
     from bvi_lib.forced import point_load_response
 
-    bridge = bvi.Bridge(spans=[18.0, 18.0], EI=3.2448e9, m=2052.0, zeta=0.3)
+    with pytest.warns(UserWarning, match="zeta = 0.3 is far above"):       # heavy damping on purpose
+        bridge = bvi.Bridge(spans=[18.0, 18.0], EI=3.2448e9, m=2052.0, zeta=0.3)
     modes = bvi.modal_analysis(bridge, 6, n_functions=12)
     t = np.arange(0.0, 20.0, 2e-3)
     r = point_load_response(modes, 9.0, np.full(t.size, -9e4), t)
