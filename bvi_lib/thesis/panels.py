@@ -90,9 +90,9 @@ def chapter3_panel(dt: float = 1e-4, car=None) -> Panel:
         r0 = chapter3_crossing("No", float(v), road=road, dt=dt, keep=True, tables_cache=cache, car=car)
         axes = fig.subplots(1, 3)
         for rr, lab, st in ((r0, "no settlement", ":"), (r, f"{settlement_case}, {1e3 * magnitude:.0f} mm", "-")):
-            axes[0].plot(rr["t"], rr["a"], st, label=lab)
-            axes[1].plot(rr["x_front"], rr["F_front"] / 1e4, st, label=lab)
-            axes[2].plot(rr["x_if"], rr["IF_x"], st, marker="o", ms=3, mfc="none", label=lab)
+            axes[0].plot(rr.t, rr.a, st, label=lab)
+            axes[1].plot(rr.x_front, rr.F_front / 1e4, st, label=lab)
+            axes[2].plot(rr.x_if, rr.IF_x, st, marker="o", ms=3, mfc="none", label=lab)
         axes[0].set(xlabel="t [s]", ylabel="body acceleration [m/s$^2$]", title=f"{v:g} m/s, road {road_class}")
         axes[1].set(xlabel="front wheel position [m]", ylabel="front tire force [1e4 N]", title="front tire")
         axes[2].set(xlabel="x [m]", ylabel="impact factor [%]", title="impact factor along the bridge")

@@ -47,9 +47,7 @@ def chapter3_crossing(settlement_case: str = "No", speed: float = 30.0, road=Non
 
     Returns
     -------
-    dict: IF_A, IF_B, IF_x (impact factors, %), a_min, a_max, a_rms,
-    F_front_min/max, F_rear_min/max (N); with keep: t, x_front, wA, wB, a,
-    F_front, F_rear (every 10th step).
+    Chapter3Crossing
     """
     if settlement_case not in SETTLEMENT_SUPPORT:
         raise ValueError(f"settlement_case must be one of {sorted(SETTLEMENT_SUPPORT)}, got {settlement_case!r}")
@@ -63,15 +61,62 @@ def chapter3_crossing(settlement_case: str = "No", speed: float = 30.0, road=Non
     x_if = np.setdiff1d(np.arange(1.0, 36.0), [18.0]) if x_if is None else np.asarray(x_if, dtype=float)
     IF = res.impact_factor(np.concatenate([[CH3_POINT_A, CH3_POINT_B], x_if]))
     a, F = res.vehicle_acceleration, res.contact_forces
-    out = {"IF_A": float(IF[0]), "IF_B": float(IF[1]), "IF_x": IF[2:], "x_if": x_if,
-           "a_min": float(a.min()), "a_max": float(a.max()), "a_rms": rms(a),
-           "F_front_min": float(F[:, 0].max()), "F_front_max": float(F[:, 0].min()),
-           "F_rear_min": float(F[:, 1].max()), "F_rear_max": float(F[:, 1].min())}
+    out = dict(IF_A=float(IF[0]), IF_B=float(IF[1]), IF_x=IF[2:], x_if=x_if,
+               a_min=float(a.min()), a_max=float(a.max()), a_rms=rms(a),
+               F_front_least=float(F[:, 0].max()), F_front_most=float(F[:, 0].min()),
+               F_rear_least=float(F[:, 1].max()), F_rear_most=float(F[:, 1].min()))
     if keep:
         s = slice(None, None, 10)
         out.update(t=res.time[s], x_front=res.positions[s, 0], wA=res.bridge_displacement(CH3_POINT_A)[s],
                    wB=res.bridge_displacement(CH3_POINT_B)[s], a=a[s], F_front=F[s, 0], F_rear=F[s, 1])
-    return out
+    return Chapter3Crossing(**out)
+
+
+@dataclass(frozen=True)
+class Chapter3Crossing:
+    """Summary of one Chapter 3 crossing (:func:`chapter3_crossing`).
+
+    Attributes
+    ----------
+    IF_A, IF_B : float
+        Impact factors (%) at points A (9 m) and B (27 m), Eq. (3.25).
+    IF_x, x_if : ndarray, shape (n_x,)
+        Impact factor distribution (%) and its positions (m).
+    a_min, a_max, a_rms : float
+        Body acceleration extremes and RMS (m/s^2), Eq. (3.24).
+    F_front_least, F_front_most, F_rear_least, F_rear_most : float
+        Tire forces on the bridge (N, negative under load): the least and the
+        most compressive values -- what Table 3.2 prints as "min" and "max".
+    t, x_front, wA, wB, a, F_front, F_rear : ndarray, shape (n_steps / 10,) or None
+        With ``keep=True``: time (s), front-axle position (m), bridge
+        displacement at A and B (m, up +), body acceleration (m/s^2), tire
+        forces (N), every 10th step.
+    """
+
+    IF_A: float
+    IF_B: float
+    IF_x: np.ndarray
+    x_if: np.ndarray
+    a_min: float
+    a_max: float
+    a_rms: float
+    F_front_least: float
+    F_front_most: float
+    F_rear_least: float
+    F_rear_most: float
+    t: np.ndarray | None = None
+    x_front: np.ndarray | None = None
+    wA: np.ndarray | None = None
+    wB: np.ndarray | None = None
+    a: np.ndarray | None = None
+    F_front: np.ndarray | None = None
+    F_rear: np.ndarray | None = None
+
+    def table_3_2_row(self) -> tuple:
+        """The 7 cells of a Table 3.2 row in its order and units: acceleration min,
+        max, RMS (m/s^2), front and rear tire force "min" and "max" (1e4 N)."""
+        return (self.a_min, self.a_max, self.a_rms, self.F_front_least * 1e-4, self.F_front_most * 1e-4,
+                self.F_rear_least * 1e-4, self.F_rear_most * 1e-4)
 
 
 def roughness_monte_carlo(seeds, classes=("A", "B", "C"), settlement_cases=("No", "Left", "Center"),
@@ -92,8 +137,8 @@ def roughness_monte_carlo(seeds, classes=("A", "B", "C"), settlement_cases=("No"
                  progress=progress, desc="roughness Monte Carlo")
     for r in rows:
         k = seeds.index(r["seed"])
-        IF_A[r["ci"], r["mi"], r["si"], k] = r["result"]["IF_A"]
-        IF_B[r["ci"], r["mi"], r["si"], k] = r["result"]["IF_B"]
+        IF_A[r["ci"], r["mi"], r["si"], k] = r["result"].IF_A
+        IF_B[r["ci"], r["mi"], r["si"], k] = r["result"].IF_B
     return {"IF_A": IF_A, "IF_B": IF_B, "seeds": np.array(seeds), "classes": np.array(classes),
             "settlement_cases": np.array(cases), "speeds": np.array(speeds)}
 
