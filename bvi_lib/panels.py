@@ -163,6 +163,8 @@ class Panel:
         self.figsize, self.dpi = tuple(figsize), float(dpi)
         self._box = None
         self._image = self._status = None
+        self._widgets = {}
+        self._error = ""
 
     # --- drawing (pure; used by the notebooks, the tests and the widgets) -----
     @property
@@ -220,7 +222,7 @@ class Panel:
     @property
     def error(self) -> str:
         """Text of the last redraw error shown in the panel ('' if none)."""
-        return getattr(self, "_error", "")
+        return self._error
 
     def _on_change(self, change=None):
         self._status.value = "<i>computing&hellip;</i>"

@@ -127,8 +127,6 @@ def profile_table(bridge, modes, road, initial):
     return table
 
 
-
-
 class Precomputation:
     """The interpolation tables of one modal basis, reusable across runs.
 

@@ -67,18 +67,29 @@ def strip_widgets(nb):
     return nb
 
 
+def _seconds(what: str, value) -> float:
+    try:
+        t = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{what} must be a number of seconds >= 0, got {value!r}") from None
+    if not (t >= 0) or t == float("inf"):
+        raise ValueError(f"{what} must be a finite number of seconds >= 0, got {value!r}")
+    return t
+
+
 def cell_timeout(value=None) -> float | None:
     """The per-cell timeout in s (None: no timeout) from `value`, the environment or the default."""
     if value is None:
         value = os.environ.get(TIMEOUT_ENV, CELL_TIMEOUT)
-    try:
-        t = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"cell timeout ({TIMEOUT_ENV} or --cell-timeout) must be a number of seconds "
-                         f">= 0 (0: none), got {value!r}") from None
-    if not (t >= 0) or t == float("inf"):
-        raise ValueError(f"cell timeout must be a finite number of seconds >= 0 (0: none), got {value!r}")
-    return t or None
+    return _seconds(f"cell timeout ({TIMEOUT_ENV} or --cell-timeout; 0: none)", value) or None
+
+
+def start_timeout() -> float:
+    """Seconds to wait for a kernel to start (``BVI_KERNEL_START_TIMEOUT``, default 120, > 0)."""
+    t = _seconds(START_TIMEOUT_ENV, os.environ.get(START_TIMEOUT_ENV, 120))
+    if t == 0:
+        raise ValueError(f"{START_TIMEOUT_ENV} must be > 0 s, got 0")
+    return t
 
 
 def _running_cell(out_nb: Path) -> str:
@@ -146,7 +157,8 @@ def run_notebook(nb: Path, out_nb: Path, parameters: dict, timeout) -> str | Non
     import nbformat
     import papermill as pm
 
-    start = float(os.environ.get(START_TIMEOUT_ENV, 120))
+    start = start_timeout()
+    out_nb.unlink(missing_ok=True)                # never describe a previous run's copy
     try:
         pm.execute_notebook(str(nb), str(out_nb), kernel_name="python3", cwd=str(nb.parent),
                             parameters=parameters, progress_bar=False, log_output=False,
@@ -154,9 +166,21 @@ def run_notebook(nb: Path, out_nb: Path, parameters: dict, timeout) -> str | Non
     except Exception as exc:  # PapermillExecutionError, CellTimeoutError, DeadKernelError, ...
         return _describe_failure(exc, out_nb, timeout)
     finally:
-        if out_nb.exists():
-            nbformat.write(strip_widgets(nbformat.read(str(out_nb), as_version=4)), str(out_nb))
+        _strip_saved(out_nb)
     return None
+
+
+def _strip_saved(out_nb: Path) -> None:
+    """Strip widget state from papermill's saved copy; a copy that cannot be read is reported, not raised
+    (the run's own failure message must not be replaced)."""
+    import nbformat
+
+    if not out_nb.exists():
+        return
+    try:
+        nbformat.write(strip_widgets(nbformat.read(str(out_nb), as_version=4)), str(out_nb))
+    except Exception as exc:                           # noqa: BLE001 - a partial copy of a failed run
+        print(f"    note: could not clean {out_nb.name} ({type(exc).__name__}: {exc})", file=sys.stderr)
 
 
 def reproduce(notebook_dir=None, out_dir=None, only=None, parameters=None, timeout=None,

@@ -146,8 +146,9 @@ def test_stiff_tires_never_silently_wrong(stiff_runs, tol):
     is below tol; in this almost undamped stiff-contact system the per-step
     errors add up along the run (measured 2.7 tol at tol = 1e-2, 5.7 tol at 1e-4)."""
     res = stiff_runs[tol]
-    if isinstance(res, bvi.ConvergenceError):
-        return
+    # this case converges today (2.7 tol and 5.7 tol measured): a change that makes it raise
+    # is allowed by the specification but must be a deliberate decision, so it fails here
+    assert not isinstance(res, bvi.ConvergenceError), f"now raises: {res}"
     c = stiff_runs["coupled"]
     Fc, ac = c.contact_forces, c.vehicle_acceleration
     assert np.max(np.abs(res.contact_forces - Fc)) < 10 * tol * np.max(np.abs(Fc))

@@ -29,7 +29,10 @@ def _check_figure(fig):
 def test_chapter_panel_draws_at_default_and_every_extreme(name):
     panel = CHAPTER_PANELS[name]()
     cases = panel.cases()
-    assert len(cases) == 1 + sum(len([v for v in c.extremes() if v != c.default]) for c in panel.controls)
+    assert {} in cases                                             # the default state
+    for c in panel.controls:                                       # every end of every control
+        ends = c.options if c.kind == "choice" else (c.lo, c.hi)
+        assert all(v == c.default or {c.name: v} in cases for v in ends)
     for case in cases:
         _check_figure(panel.figure(**case))
 
@@ -89,13 +92,16 @@ def test_chapter3_panel_live_moves_every_control():
     panel = thesis.panels.chapter3_panel()
     panel.widget()
     for c in panel.controls:
+        if c.name == "seed":                      # the seed only matters on a rough road
+            panel._widgets["road_class"].value = "A"
         for v in c.extremes():
             before = panel._image.value
             panel._widgets[c.name].value = v
             assert panel.error == "", panel.error
             if v != c.default:
-                assert panel._image.value != before or c.name == "seed"   # seed: smooth road by default
+                assert panel._image.value != before, f"{c.name} = {v} did not redraw"
         panel._widgets[c.name].value = c.default
+        panel._widgets["road_class"].value = "S"
 
 
 def test_unknown_control_and_bad_specs():

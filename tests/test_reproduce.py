@@ -92,7 +92,7 @@ def test_output_folder_governs_figures_and_cache(tmp_path):
 
 
 def test_cell_timeout_is_validated(monkeypatch):
-    from bvi_lib.reproduce import cell_timeout
+    from bvi_lib.reproduce import cell_timeout, start_timeout
 
     assert cell_timeout(0) is None and cell_timeout("12") == 12.0
     monkeypatch.setenv("BVI_CELL_TIMEOUT", "5")
@@ -100,3 +100,9 @@ def test_cell_timeout_is_validated(monkeypatch):
     for bad in (-1, "soon", float("nan"), float("inf")):
         with pytest.raises(ValueError, match="timeout"):
             cell_timeout(bad)
+    for bad in ("-1", "inf", "0", "soon"):
+        monkeypatch.setenv("BVI_KERNEL_START_TIMEOUT", bad)
+        with pytest.raises(ValueError, match="BVI_KERNEL_START_TIMEOUT"):
+            start_timeout()
+    monkeypatch.setenv("BVI_KERNEL_START_TIMEOUT", "30")
+    assert start_timeout() == 30.0

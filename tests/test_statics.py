@@ -101,7 +101,7 @@ def test_exact_solution_satisfies_the_beam_column_equation():
 
 
 @pytest.mark.parametrize("method", ["ritz", "fe"])
-def test_modal_initial_deflection_close_tobeam_column_deflection(method):
+def test_modal_initial_deflection_close_to_the_exact_solution(method):
     """Fig. 2.4 / 3.5 / 4.4: the truncated modal camber and self-weight
     deflection converge to the exact ones: with the thesis's 10 modes within
     3 % of the peak (the end moments load the higher modes), with 40 modes
@@ -124,7 +124,7 @@ def test_initial_deflection_is_the_sum():
     np.testing.assert_allclose(bvi.initial_deflection(b, x), parts, atol=1e-13)
 
 
-def test_static_deflection_modal_vsbeam_column_deflection():
+def test_static_deflection_modal_vs_the_exact_solution():
     """D_s of Eq. (2.21) with 10 modes against the exact solution (within 2 %)."""
     b = bvi.Bridge(spans=[L, L], EI=EI_T21, m=M_T21, prestress=bvi.Prestress(P=P_T21, Mo=MO_T21))
     modes = bvi.modal_analysis(b, 10, "fe")

@@ -74,7 +74,8 @@ def test_killed_writer_leaves_no_partial_file(tmp_path):
         cache.cached({str(p)!r}, {{"n": 2}}, lambda: {{"x": np.zeros(10**6)}})
     """)
     proc = subprocess.run([sys.executable, "-c", script], capture_output=True)
-    assert proc.returncode != 0
+    assert proc.returncode == -9, proc.stderr.decode()[-500:]          # killed, not an import error
+    assert list(tmp_path.glob(".c.npz.*.tmp")), "the writer died before writing its temporary file"
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         old = bvi.cached(p, {"n": 1}, lambda: pytest.fail("the old entry must still be readable"))
@@ -100,7 +101,8 @@ def test_tree_fingerprint_follows_sources_and_data(tmp_path):
     (data / "t.csv").write_text("a\n2\n")
     f2 = cache.tree_fingerprint(pkg, data, "0.1")
     assert len({f0, f1, f2, cache.tree_fingerprint(pkg, data, "0.2")}) == 4
-    assert cache.code_fingerprint() == cache.code_fingerprint()
+    fp = cache.code_fingerprint()                     # the installed package's own tree
+    assert len(fp) == 64 and int(fp, 16) >= 0
 
 
 def test_path_without_suffix_hits(tmp_path):

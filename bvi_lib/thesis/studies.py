@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..checks import check_choice
 from ..metrics import amplitude_spectrum, detectability, rms
 from ..modal import modal_analysis
 from ..precompute import Precomputation
@@ -29,7 +30,7 @@ from .params import (
 
 def chapter3_crossing(settlement_case: str = "No", speed: float = 30.0, road=None, dt: float = 1e-4,
                       continuous: bool = True, settlement: float = CH3_SETTLEMENT, x_if=None,
-                      keep: bool = False, tables_cache: dict | None = None, car=None) -> dict:
+                      keep: bool = False, tables_cache: dict | None = None, car=None) -> "Chapter3Crossing":
     """One Chapter 3 crossing and its summary.
 
     Parameters
@@ -49,8 +50,7 @@ def chapter3_crossing(settlement_case: str = "No", speed: float = 30.0, road=Non
     -------
     Chapter3Crossing
     """
-    if settlement_case not in SETTLEMENT_SUPPORT:
-        raise ValueError(f"settlement_case must be one of {sorted(SETTLEMENT_SUPPORT)}, got {settlement_case!r}")
+    check_choice("settlement_case", settlement_case, tuple(SETTLEMENT_SUPPORT))
     sup = SETTLEMENT_SUPPORT[settlement_case]
     bridge = chapter3_bridge(settlement=None if sup is None else {sup: settlement}, continuous=continuous)
     cache = {} if tables_cache is None else tables_cache
@@ -124,7 +124,7 @@ def roughness_monte_carlo(seeds, classes=("A", "B", "C"), settlement_cases=("No"
                           progress=None) -> dict:
     """Impact factors at A and B over many roughness realizations.
 
-    Returns arrays ``IF_A``, ``IF_B`` of shape (n_classes, n_modes, n_speeds,
+    Returns arrays ``IF_A``, ``IF_B`` of shape (n_classes, n_settlement_cases, n_speeds,
     n_seeds) plus the axes ``seeds``, ``classes``, ``settlement_cases``, ``speeds``.
     """
     seeds, classes, cases, speeds = list(seeds), list(classes), list(settlement_cases), list(speeds)
