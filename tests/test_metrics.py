@@ -70,6 +70,7 @@ def test_peak_statistics_on_synthetic_spectra():
         bvi.peak_statistics(f, S[:, :5])
 
 
+@pytest.mark.filterwarnings("ignore:dt = 0.001 s is coarse")
 def test_quarter_car_spectra_result_round_trips_and_indexes():
     """QuarterCarSpectra: to_arrays/from_arrays round trip (the cache format) and named access."""
     qc = thesis.quarter_car_spectra([0, 1], cases=[1], speeds=(30.0,), classes=("A", "B"), levels=(60, 100),
@@ -80,3 +81,14 @@ def test_quarter_car_spectra_result_round_trips_and_indexes():
     assert qc.detectability(30.0).shape == (1, 2)
     with pytest.raises(ValueError, match="speed 10.0 is not in this sweep"):
         qc.of(1, 10.0, "A", 60)
+
+
+@pytest.mark.filterwarnings("ignore:dt = 0.001 s is coarse")          # a coarse, fast run on purpose
+def test_roughness_monte_carlo_result_round_trips():
+    """RoughnessMonteCarlo: axes and shapes as documented, cache round trip exact."""
+    mc = thesis.roughness_monte_carlo([0, 1], classes=("A",), settlement_cases=("No", "Left"), speeds=(30.0,),
+                                      dt=1e-3, progress=False)
+    assert mc.IF_A.shape == mc.IF_B.shape == (1, 2, 1, 2) and mc.n_seeds == 2
+    again = thesis.RoughnessMonteCarlo.from_arrays(mc.to_arrays())
+    assert np.array_equal(again.IF_A, mc.IF_A) and list(again.settlement_cases) == ["No", "Left"]
+    assert mc.IF_A[0, 0, 0, 0] != mc.IF_A[0, 0, 0, 1]          # two seeds, two roads

@@ -49,7 +49,8 @@ from .params import (
                      table_2_3_bridge,
                      table_4_2_quarter_car,
 )
-from .studies import Chapter3Crossing, QuarterCarSpectra, chapter3_crossing, quarter_car_spectra, roughness_monte_carlo
+from .studies import (Chapter3Crossing, QuarterCarSpectra, RoughnessMonteCarlo, chapter3_crossing,
+                      quarter_car_spectra, roughness_monte_carlo)
 from .tables import (
                      TABLE_3_2,
                      TABLE_3_2_COLUMNS,

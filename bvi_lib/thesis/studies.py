@@ -121,11 +121,12 @@ class Chapter3Crossing:
 
 def roughness_monte_carlo(seeds, classes=("A", "B", "C"), settlement_cases=("No", "Left", "Center"),
                           speeds=(30.0, 40.0), dt: float = 1e-4, settlement: float = CH3_SETTLEMENT,
-                          progress=None) -> dict:
-    """Impact factors at A and B over many roughness realizations.
+                          progress=None) -> "RoughnessMonteCarlo":
+    """Impact factors at A and B over many roughness realizations (Section 3.4.3.3).
 
-    Returns arrays ``IF_A``, ``IF_B`` of shape (n_classes, n_settlement_cases, n_speeds,
-    n_seeds) plus the axes ``seeds``, ``classes``, ``settlement_cases``, ``speeds``.
+    Returns
+    -------
+    RoughnessMonteCarlo
     """
     seeds, classes, cases, speeds = list(seeds), list(classes), list(settlement_cases), list(speeds)
     cache = {}
@@ -139,8 +140,42 @@ def roughness_monte_carlo(seeds, classes=("A", "B", "C"), settlement_cases=("No"
         k = seeds.index(r["seed"])
         IF_A[r["ci"], r["mi"], r["si"], k] = r["result"].IF_A
         IF_B[r["ci"], r["mi"], r["si"], k] = r["result"].IF_B
-    return {"IF_A": IF_A, "IF_B": IF_B, "seeds": np.array(seeds), "classes": np.array(classes),
-            "settlement_cases": np.array(cases), "speeds": np.array(speeds)}
+    return RoughnessMonteCarlo(IF_A, IF_B, np.array(seeds), np.array(classes), np.array(cases), np.array(speeds))
+
+
+@dataclass(frozen=True)
+class RoughnessMonteCarlo:
+    """Impact factors over road realizations (:func:`roughness_monte_carlo`).
+
+    Attributes
+    ----------
+    IF_A, IF_B : ndarray, shape (n_classes, n_settlement_cases, n_speeds, n_seeds)
+        Impact factors (%) at points A (9 m) and B (27 m).
+    seeds : ndarray of int, shape (n_seeds,)
+        Road seeds (``RoadProfile(class, 36.0, seed)``).
+    classes, settlement_cases, speeds : ndarray
+        The axes: ISO classes, settlement cases ("No", "Left", "Center"), speeds (m/s).
+    """
+
+    IF_A: np.ndarray
+    IF_B: np.ndarray
+    seeds: np.ndarray
+    classes: np.ndarray
+    settlement_cases: np.ndarray
+    speeds: np.ndarray
+
+    @property
+    def n_seeds(self) -> int:
+        return self.seeds.size
+
+    def to_arrays(self) -> dict:
+        """Flat dict of arrays (for :func:`bvi_lib.cache.cached`)."""
+        return {k: getattr(self, k) for k in ("IF_A", "IF_B", "seeds", "classes", "settlement_cases", "speeds")}
+
+    @classmethod
+    def from_arrays(cls, d: dict) -> "RoughnessMonteCarlo":
+        """Inverse of :meth:`to_arrays`."""
+        return cls(d["IF_A"], d["IF_B"], d["seeds"], d["classes"], d["settlement_cases"], d["speeds"])
 
 
 def quarter_car_spectra(seeds, cases=range(1, 9), speeds=(10.0, 30.0), classes=("A", "B", "C"),
