@@ -41,11 +41,36 @@ a SHA-256 of the phases and every parameter -- never the constructor
 arguments alone (two seedless profiles, or two drawn from one shared
 Generator, are different roads).
 
-Units: metres, upward positive, x from the left support.
+Roads a user brings
+-------------------
+:class:`Road` is the one road type :func:`bvi_lib.simulate`, the sweeps and
+the panels accept, on the bridge and beyond it (``approach_length``,
+``exit_length``).  Every road is a callable ``r(s, derivative=0)``
+(vectorised, m, upward positive) of the road coordinate ``s`` (m), measured
+from the start of the road: the start of the approach, or the left support
+without one.  It has a ``length`` (where it is defined; ``inf`` for a local
+feature), a ``spacing`` (its finest length scale: the solver's road grids
+use ``spacing/20``) and a :attr:`Road.fingerprint` (SHA-256 of what it
+samples) on which equality, hashing and cache keys rest.  Beyond its ends
+a road stays at the level of its end.  The family:
+
+- :class:`RoadProfile` -- an ISO 8608 realisation (this module);
+- :class:`FunctionRoad` -- a function ``r(s)`` (this module);
+- :class:`~bvi_lib.road_record.MeasuredRoad` -- samples ``(x, r)`` of a
+  profilometer record, read from CSV (:mod:`bvi_lib.road_record`);
+- :class:`~bvi_lib.road_features.Bump`, ``Pothole``, ``Joint`` and
+  :func:`~bvi_lib.road_features.joints_at_supports` -- local features
+  (:mod:`bvi_lib.road_features`);
+- sums of any of these: ``profile + Joint(...) + Bump(...)`` is a
+  :class:`RoadSum`.
+
+Units: metres, upward positive, x from the left support (``s`` from the
+start of the road).
 """
 from __future__ import annotations
 
 import hashlib
+import math
 import warnings
 from dataclasses import dataclass, field
 
@@ -58,13 +83,115 @@ from .checks import check_choice, check_number, check_seed
 ISO_CLASSES = {c: 16e-6 * 4**i for i, c in enumerate("ABCDEFGH")}
 
 
+class Road:
+    """Base of every road: an elevation ``r(s)`` (m, up +) of the road coordinate ``s`` (m).
+
+    Subclasses set ``length`` (m, ``inf`` for a local feature), ``spacing``
+    (m, the finest length scale) and ``fingerprint`` and implement
+    ``__call__(s, derivative=0)``; ``fast`` is what the solver calls (an
+    interpolant where evaluating the road is costly).  ``sampling`` is the
+    coarsest sampling interval of a measured record in the road (m; None
+    for roads defined everywhere), which :func:`check_sampling` compares with
+    what the vehicle needs.  Roads add: ``a + b`` is a :class:`RoadSum`.
+    """
+
+    # ``length`` and ``spacing`` are set by every subclass (no class defaults: a dataclass
+    # subclass such as RoadProfile would take them as its fields' defaults).
+    sampling = None
+    units = "m (elevation, upward positive) of s in m from the start of the road"
+
+    @property
+    def fingerprint(self) -> str:             # pragma: no cover - every subclass sets it
+        raise NotImplementedError
+
+    def fast(self, x, derivative: int = 0) -> np.ndarray:
+        """Like :meth:`__call__` (subclasses may interpolate); used by the solver."""
+        return self(x, derivative)
+
+    def summary(self) -> dict:
+        """What the road is (type, length, fingerprint): recorded in ``SimulationResult.inputs``."""
+        return {"type": type(self).__name__, "length": self.length, "fingerprint": self.fingerprint}
+
+    def __eq__(self, other):
+        return isinstance(other, Road) and type(other) is type(self) and other.fingerprint == self.fingerprint
+
+    def __hash__(self):
+        return hash(self.fingerprint)
+
+    def __add__(self, other):
+        if isinstance(other, (int, float)) and other == 0:      # sum([...]) starts from 0
+            return self
+        if not isinstance(other, Road):
+            return NotImplemented
+        return RoadSum(self, other)
+
+    __radd__ = __add__
+
+
+def check_derivative(derivative) -> int:
+    """0 (elevation) or 1 (slope): the `derivative` argument of every road."""
+    if derivative not in (0, 1) or isinstance(derivative, bool):
+        raise ValueError(f"derivative must be 0 (elevation) or 1 (slope dr/ds), got {derivative!r}")
+    return int(derivative)
+
+
+class RoadSum(Road):
+    """The sum of roads (a measured or ISO profile with local features).
+
+    ``length`` is the shortest of the parts' (a local feature is defined
+    everywhere), ``spacing`` the finest, ``sampling`` the coarsest measured
+    one; the fingerprint does not depend on the order of the parts.
+
+    Parameters
+    ----------
+    *parts : Road
+        Nested sums are flattened.
+    """
+
+    def __init__(self, *parts):
+        flat = []
+        for p in parts:
+            if not isinstance(p, Road):
+                raise TypeError(f"a road sum adds Roads, got {type(p).__name__}")
+            flat.extend(p.parts if isinstance(p, RoadSum) else [p])
+        if not flat:
+            raise ValueError("a road sum needs at least one road")
+        self.parts = tuple(flat)
+        self.length = min(p.length for p in flat)
+        self.spacing = min(p.spacing for p in flat)
+        measured = [p.sampling for p in flat if p.sampling is not None]
+        self.sampling = max(measured) if measured else None
+        h = hashlib.sha256(b"RoadSum")
+        for fp in sorted(p.fingerprint for p in flat):
+            h.update(fp.encode())
+        self._fingerprint = h.hexdigest()
+
+    @property
+    def fingerprint(self) -> str:
+        """SHA-256 of the parts' fingerprints (order-free)."""
+        return self._fingerprint
+
+    def __repr__(self):
+        return " + ".join(repr(p) for p in self.parts)
+
+    def summary(self) -> dict:
+        return {**super().summary(), "parts": [p.summary() for p in self.parts]}
+
+    def __call__(self, x, derivative: int = 0) -> np.ndarray:
+        """Sum of the parts' elevations (m) or slopes, each (n_x,)."""
+        return sum(p(x, derivative) for p in self.parts)
+
+    def fast(self, x, derivative: int = 0) -> np.ndarray:
+        return sum(p.fast(x, derivative) for p in self.parts)
+
+
 #: Largest number of FFT samples of the interpolant (:meth:`RoadProfile.fast`):
 #: 2**24 complex samples are about 1 GiB of work arrays.
 MAX_FFT_SAMPLES = 2**24
 
 
 @dataclass(frozen=True, eq=False)
-class RoadProfile:
+class RoadProfile(Road):
     """A random ISO 8608 road profile over a bridge of length `length`.
 
     Parameters
@@ -155,6 +282,10 @@ class RoadProfile:
     def __hash__(self):
         return hash(self._fingerprint)
 
+    def summary(self) -> dict:
+        return {"road_class": self.road_class, "length": self.length, "seed": self.seed,
+                "seed_source": self.seed_source, "fingerprint": self.fingerprint}
+
     @property
     def components(self) -> tuple:
         """``(n, amplitude, phase)``, each (N,): the cosines of Eq. (3.22) before the taper
@@ -239,8 +370,107 @@ class RoadProfile:
         return out
 
 
+#: Largest number of grid points of a :class:`FunctionRoad`'s interpolant (about 64 MB of tables).
+MAX_GRID_POINTS = 4_000_000
+
+
+def hermite_grid(length: float, spacing: float) -> np.ndarray:
+    """Grid ``0, h, ..., length`` with ``h <= spacing/20`` on which a road is tabulated (m)."""
+    n = int(np.ceil(20 * length / spacing)) + 1
+    if n > MAX_GRID_POINTS:
+        raise ValueError(f"length/spacing = {length / spacing:.3g}: the road's table would need {n} points "
+                         f"(at most {MAX_GRID_POINTS}); raise spacing or shorten length")
+    return np.linspace(0.0, length, n)
+
+
+class FunctionRoad(Road):
+    """A road given as a function ``r(s)`` (m, up +) of the road coordinate ``s`` over ``[0, length]``.
+
+    The function is evaluated once, on a grid of step ``h <= spacing/20``
+    with its slope (given, or by central differences of step ``1e-3 h``,
+    one-sided at the ends), and the solver reads a cubic Hermite interpolant
+    of those samples (:meth:`fast`; error ~ (2 pi h/lambda)^4/384 of the
+    amplitude on a wavelength lambda >= spacing, below 2e-6).  The
+    fingerprint is a SHA-256 of those samples: two functions that agree
+    there are the same road, and a function whose values change later is
+    not silently reused.  Beyond ``[0, length]`` the road stays at its end
+    levels (slope 0).
+
+    Parameters
+    ----------
+    function : callable
+        ``r(s)`` vectorised: an array of positions (m) -> an array of
+        elevations (m) of the same shape; finite on ``[0, length]``.
+    length : float
+        m, > 0: normally approach + bridge + exit.
+    spacing : float
+        Shortest wavelength or feature length the function holds (m),
+        default 0.1 m (as :class:`RoadProfile`).
+    slope : callable, optional
+        ``dr/ds`` (vectorised); central differences otherwise.
+    name : str, optional
+        Shown in ``repr`` (default: the function's name).
+    """
+
+    def __init__(self, function, length: float, spacing: float = 0.1, slope=None, name: str | None = None):
+        if not callable(function) or isinstance(function, type):
+            raise TypeError(f"function must be a callable r(s) (an instance, not a class), got {function!r:.80}")
+        if slope is not None and not callable(slope):
+            raise TypeError(f"slope must be None or a callable dr/ds, got {type(slope).__name__}")
+        self.function, self.slope = function, slope
+        self.length = check_number("length [m]", length)
+        self.spacing = check_number("spacing [m]", spacing)
+        if self.spacing > self.length:
+            raise ValueError(f"spacing must be at most length = {self.length:g} m, got {spacing!r}")
+        self.name = name or getattr(function, "__name__", type(function).__name__)
+        grid = hermite_grid(self.length, self.spacing)
+        r = _sample(function, grid, "the road function")
+        dr = self._slope(grid, grid[1] - grid[0]) if slope is None else _sample(slope, grid, "the road's slope function", 1)
+        self._grid, self._r, self._dr = grid, r, dr
+        self._interp = CubicHermiteSpline(grid, r, dr)
+        h = hashlib.sha256(repr(("FunctionRoad", self.length, self.spacing)).encode())
+        for a in (grid, r, dr):
+            h.update(np.ascontiguousarray(a).tobytes())
+        self._fingerprint = h.hexdigest()
+
+    def _slope(self, s, h):
+        d = 1e-3 * h
+        lo, hi = np.clip(s - d, 0.0, self.length), np.clip(s + d, 0.0, self.length)
+        return (_sample(self.function, hi, "the road function") - _sample(self.function, lo, "the road function")) / (hi - lo)
+
+    @property
+    def fingerprint(self) -> str:
+        """SHA-256 of the tabulated samples and slopes (and length, spacing)."""
+        return self._fingerprint
+
+    def __repr__(self):
+        return f"FunctionRoad({self.name}, length={self.length:g}, spacing={self.spacing:g})"
+
+    def samples(self) -> tuple:
+        """``(s, r, dr/ds)`` of the table, each (n_grid,)."""
+        return self._grid.copy(), self._r.copy(), self._dr.copy()
+
+    def __call__(self, x, derivative: int = 0) -> np.ndarray:
+        """``r(s)`` (m) or ``dr/ds`` from the function itself, shape (n_x,); end levels beyond ``[0, length]``."""
+        derivative = check_derivative(derivative)
+        x = np.atleast_1d(np.asarray(x, dtype=float))
+        s = np.clip(x, 0.0, self.length)
+        if derivative == 0:
+            return _sample(self.function, s, "the road function")
+        d = self._slope(s, self._grid[1] - self._grid[0]) if self.slope is None else \
+            _sample(self.slope, s, "the road's slope function", 1)
+        return np.where((x >= 0) & (x <= self.length), d, 0.0)
+
+    def fast(self, x, derivative: int = 0) -> np.ndarray:
+        """The Hermite interpolant of the table (what the solver reads), shape (n_x,)."""
+        derivative = check_derivative(derivative)
+        x = np.atleast_1d(np.asarray(x, dtype=float))
+        out = self._interp(np.clip(x, 0.0, self.length), derivative)
+        return out if derivative == 0 else np.where((x >= 0) & (x <= self.length), out, 0.0)
+
+
 class ShiftedProfile:
-    """The part of a longer :class:`RoadProfile` that lies on the bridge, in bridge coordinates.
+    """The part of a longer :class:`Road` that lies on the bridge, in bridge coordinates.
 
     A road with an approach of length ``a`` before the bridge: the profile's
     coordinate ``s`` starts at the beginning of the approach, the bridge
@@ -249,19 +479,22 @@ class ShiftedProfile:
 
     Parameters
     ----------
-    profile : RoadProfile
+    profile : Road
+        Any road (:class:`RoadProfile`, :class:`FunctionRoad`, a measured
+        record, a sum with features).
     offset : float
         ``a`` (m), >= 0.
     """
 
-    def __init__(self, profile: RoadProfile, offset: float):
-        if not isinstance(profile, RoadProfile):
-            raise TypeError(f"profile must be a RoadProfile, got {type(profile).__name__}")
+    def __init__(self, profile: Road, offset: float):
+        if not isinstance(profile, Road):
+            raise TypeError(f"profile must be a Road (e.g. a RoadProfile), got {type(profile).__name__}")
         self.profile = profile
         self.offset = check_number("offset [m]", offset, positive=False)
         if self.offset > profile.length:
             raise ValueError(f"offset must satisfy 0 <= offset <= the profile length {profile.length:g} m, got {offset!r}")
         self.spacing = profile.spacing
+        self.sampling = profile.sampling
         self.fingerprint = hashlib.sha256(f"{profile.fingerprint}+{self.offset!r}".encode()).hexdigest()
 
     def __call__(self, x, derivative: int = 0) -> np.ndarray:
@@ -276,8 +509,10 @@ def road_function(road, length: float):
 
     Returns a callable ``f(x, derivative)`` or None for a smooth road.
     Accepts None, a :class:`RoadProfile` (or the :class:`ShiftedProfile` part
-    of one), a class letter ("A"-"H", seed 0),
-    or any callable ``r(x)`` (m, upward positive).  A plain callable is
+    of one), a class letter ("A"-"H", seed 0), any other :class:`Road`
+    (returned as its ``ShiftedProfile`` at offset 0, so that the solver's
+    tables are kept by its fingerprint; a road shorter than the bridge is
+    refused), or any callable ``r(x)`` (m, upward positive).  A plain callable is
     sampled on ``0 <= x <= length`` only; its slope is taken by central
     differences (h = 1 mm), one-sided at the bridge ends, so a road defined
     only on the bridge (``sqrt(x)``) is accepted.
@@ -293,6 +528,9 @@ def road_function(road, length: float):
             warnings.warn(f"the road profile is {road.length:g} m long, shorter than the bridge "
                           f"({length:g} m): the road is flat beyond it", UserWarning, stacklevel=3)
         return road
+    if isinstance(road, Road):
+        check_length(road, 0.0, length, 0.0)
+        return ShiftedProfile(road, 0.0)
     if isinstance(road, type):
         raise TypeError(f"road: got the class {road.__name__}, not an instance")
     if callable(road):
@@ -306,22 +544,59 @@ def road_function(road, length: float):
                 val = (_sample(r, hi) - _sample(r, lo)) / (hi - lo)
             return val
         return f
-    raise TypeError(f"road must be None, a class letter 'A'-'H', a RoadProfile or a callable r(x); got {road!r:.80}")
+    raise TypeError(f"road must be None, a class letter 'A'-'H', a Road (RoadProfile, FunctionRoad, MeasuredRoad, "
+                    f"features and their sums) or a callable r(x); got {road!r:.80}")
 
 
-def _sample(r, x):
+def check_length(road: Road, approach: float, bridge_length: float, exit_length: float) -> Road:
+    """`road` if it covers approach + bridge + exit; ValueError giving the lengths otherwise."""
+    total = approach + bridge_length + exit_length
+    if road.length + 1e-9 * max(1.0, total) < total:
+        raise ValueError(f"road: the {type(road).__name__} is {road.length:g} m long; approach + bridge + exit "
+                         f"needs {approach:g} + {bridge_length:g} + {exit_length:g} = {total:g} m")
+    return road
+
+
+def check_sampling(road, speed: float, f_max_hz: float, samples_per_wavelength: float = 10.0):
+    """Warn when a measured record is sampled too coarsely for the vehicle.
+
+    A point contact at ``speed`` v (m/s) turns a road wavelength lambda into
+    the frequency v/lambda; the vehicle responds up to its highest natural
+    frequency ``f_max_hz`` (contact springs included), so the road must
+    resolve ``lambda_min = v / f_max`` with `samples_per_wavelength` samples
+    (10, as :func:`bvi_lib.simulate.check_time_step` asks of dt).  Between
+    samples a record is only interpolated: the wavelengths it missed are
+    missing from the run.  Roads without a record (``sampling`` None) pass.
+    """
+    dx = getattr(road, "sampling", None)
+    if dx is None or not f_max_hz > 0:
+        return
+    need = speed / f_max_hz / samples_per_wavelength
+    if dx > need:
+        warnings.warn(f"the road record is sampled every {dx:g} m, coarser than the vehicle needs: at {speed:g} m/s "
+                      f"its highest frequency {f_max_hz:.3g} Hz rides wavelengths of {speed / f_max_hz:.3g} m, "
+                      f"{samples_per_wavelength:g} samples each need a sampling of <= {need:.3g} m",
+                      UserWarning, stacklevel=3)
+
+
+def _sample(r, x, what: str = "the road callable", derivative: int = 0):
+    """``r(x)`` as a finite float array of x's shape; ValueError naming `what` otherwise,
+    a warning for elevations beyond 0.5 m (or slopes beyond 1) -- metres, not millimetres?"""
     try:
         val = np.asarray(r(x), dtype=float)
     except (TypeError, ValueError) as exc:
-        raise ValueError(f"the road callable failed on an array of positions 0 <= x <= L: {exc}") from exc
+        raise ValueError(f"{what} failed on an array of positions {x.min():g} <= x <= {x.max():g} m: {exc}") from exc
     try:
         val = np.broadcast_to(val, x.shape).astype(float)
     except ValueError:
-        raise ValueError(f"the road callable must return one elevation per position (shape {x.shape}), "
+        raise ValueError(f"{what} must return one elevation per position (shape {x.shape}), "
                          f"got shape {val.shape}") from None
-    if not np.all(np.isfinite(val)):
-        raise ValueError("the road callable returned non-finite values on the bridge")
-    if np.max(np.abs(val)) > 0.5:
-        warnings.warn(f"the road callable reaches |r| = {np.max(np.abs(val)):.3g} m: far beyond any road "
-                      "roughness (metres, not millimetres?)", UserWarning, stacklevel=4)
+    bad = ~np.isfinite(val)
+    if np.any(bad):
+        raise ValueError(f"{what} returned non-finite values on {x.min():g} <= x <= {x.max():g} m "
+                         f"(first at x = {x[bad][0]:g} m)")
+    limit, unit = (0.5, "m") if derivative == 0 else (1.0, "")
+    if val.size and np.max(np.abs(val)) > limit:
+        warnings.warn(f"{what} reaches |{'r' if derivative == 0 else 'dr/ds'}| = {np.max(np.abs(val)):.3g} {unit}: "
+                      "far beyond any road roughness (metres, not millimetres?)", UserWarning, stacklevel=4)
     return val

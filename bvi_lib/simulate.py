@@ -45,7 +45,7 @@ from .metrics import impact_factor, static_response
 from .modal import ModalBasis, modal_analysis
 from .plotting import plot_crossing
 from .precompute import Precomputation
-from .road import RoadProfile, ShiftedProfile, road_function
+from .road import FunctionRoad, Road, RoadProfile, ShiftedProfile, check_length, check_sampling, road_function
 from .statics import initial_deflection
 from .vehicles import as_systems
 
@@ -84,9 +84,10 @@ class SimulationResult:
     iterations : ndarray of int, shape (n_steps,)
         Iterations per step (iterative scheme; ones for coupled).
     scheme : str
-    road : None, RoadProfile or callable
+    road : None, Road or callable
         The road the run used (a class letter becomes its RoadProfile, with
-        ``road.seed`` recorded).
+        ``road.seed`` recorded; a plain callable with an approach or an exit
+        its :class:`~bvi_lib.road.FunctionRoad`).
     initial, weight, approach_length, exit_length
         As passed to :func:`simulate`.  With an approach, ``time`` starts
         with the front axle ``approach_length`` before the left support;
@@ -132,9 +133,8 @@ class SimulationResult:
     def inputs(self) -> dict:
         """What the run was made from (enough to repeat it)."""
         road = self.road
-        if isinstance(road, RoadProfile):
-            road = {"road_class": road.road_class, "length": road.length, "seed": road.seed,
-                    "seed_source": road.seed_source, "fingerprint": road.fingerprint}
+        if isinstance(road, Road):
+            road = road.summary()
         return {"bridge": self.bridge, "vehicles": list(self.vehicles), "road": road, "speed": self.speed,
                 "dt": self.dt, "scheme": self.scheme, "method": self.method, "n_modes": self.modes.n_modes,
                 "n_functions": self.modes.n_functions, "n_elements": self.modes.n_elements, "initial": self.initial, "weight": self.weight}
@@ -521,9 +521,17 @@ def simulate(bridge, vehicles, speed: float = 20.0, dt: float = 1e-4, n_modes: i
     n_modes, method, n_functions, n_elements
         Modal basis (see :func:`bvi_lib.modal_analysis`; n_functions for
         ritz, n_elements for fe); or pass `modes`.
-    road : None, "A".."H", RoadProfile or callable r(x)
-        Roughness (m, up +) over the bridge; with an approach or an exit, a
-        RoadProfile (or class letter) of the whole road, approach first.
+    road : None, "A".."H", Road or callable r(s)
+        Roughness (m, up +): any :class:`~bvi_lib.road.Road` (an ISO
+        :class:`~bvi_lib.road.RoadProfile`, a :class:`~bvi_lib.road.FunctionRoad`,
+        a :class:`~bvi_lib.road_record.MeasuredRoad`, local features of
+        :mod:`bvi_lib.road_features` and sums of these) or a callable of the road
+        coordinate ``s`` (m from the start of the road: the start of the approach,
+        the left support without one).  With an approach or an exit it is the
+        whole road, approach first, and must be at least approach + bridge + exit
+        long (a class letter or a callable is made that long).  A measured record
+        sampled too coarsely for the vehicle at this speed gives a warning
+        (:func:`bvi_lib.road.check_sampling`).
     scheme : {"coupled", "iterative"}
     gap : float
         Rear axle to next front axle in a convoy (m), > 0 (Table 2.4: 10 m).
@@ -585,6 +593,7 @@ def simulate(bridge, vehicles, speed: float = 20.0, dt: float = 1e-4, n_modes: i
             (("approach_length [m]", approach_length), ("exit_length [m]", exit_length)))
     t, x, on = time_grid(L, convoy, speed, dt, t_extra, modes.n_modes, a, e)
     rfun, on_bridge_road, off_road = _roads(road, L, a, e)
+    check_sampling(rfun, speed, float(np.max(vehicle_frequencies_hz(systems), initial=0.0)))
     phi, dphi, u0, du0 = axle_tables(tables, on_bridge_road, initial, x, on, speed, dt, convoy.offsets, off_road)
     X0, Xd0, Xdd0 = initial_state(convoy, modes.n_modes, phi[0], u0[0], du0[0])
     out, iters = run_kernel(scheme, modes, convoy, phi, dphi, u0, du0, speed, dt, X0, Xd0, Xdd0, tol, max_iter, t)
@@ -594,24 +603,30 @@ def simulate(bridge, vehicles, speed: float = 20.0, dt: float = 1e-4, n_modes: i
                             qdd=out["qdd"], Z=out["Z"], Zd=out["Zd"], Zdd=out["Zdd"],
                             contact_forces=out["F"], iterations=iters, scheme=scheme,
                             tables=tables, initial=initial, weight=v_["weight"],
-                            road=rfun if isinstance(rfun, RoadProfile) or rfun is None else road,
+                            road=rfun if isinstance(rfun, Road) or rfun is None else road,
                             approach_length=a, exit_length=e)
 
 
 def _roads(road, L: float, approach: float, exit_len: float):
-    """The normalised road, the part the bridge sees (bridge coordinates) and the
-    ``off_road`` argument of :func:`axle_tables` (None without approach or exit)."""
+    """The road the run records (a :class:`Road`, a callable or None), the part the bridge
+    sees (bridge coordinates) and the ``off_road`` argument of :func:`axle_tables` (None
+    without approach or exit)."""
     if approach == 0.0 and exit_len == 0.0:
         rfun = road_function(road, L)
-        return rfun, rfun, None
+        return (rfun.profile if isinstance(rfun, ShiftedProfile) and isinstance(road, Road) else rfun), rfun, None
     total = approach + L + exit_len
     if road is None:
         return None, None, None                   # smooth everywhere: nothing to follow off the bridge
-    rfun = RoadProfile(road, total) if isinstance(road, str) else road
-    if not isinstance(rfun, RoadProfile):
-        raise TypeError("road: with approach_length or exit_length, give a RoadProfile (or class letter) of the "
-                        f"whole road (approach + bridge + exit = {total:g} m), got {type(road).__name__}")
-    if rfun.length + 1e-9 < total:
-        raise ValueError(f"road: the profile is {rfun.length:g} m long; approach + bridge + exit needs "
-                         f"{approach:g} + {L:g} + {exit_len:g} = {total:g} m")
-    return rfun, ShiftedProfile(rfun, approach) if approach > 0 else rfun, (rfun, approach, exit_len)
+    if isinstance(road, str):
+        rfun = RoadProfile(road, total)
+    elif isinstance(road, Road):
+        rfun = road
+    elif callable(road) and not isinstance(road, (type, ShiftedProfile)):
+        rfun = FunctionRoad(road, total)          # s from the start of the approach
+    else:
+        raise TypeError("road: with approach_length or exit_length, give a Road (RoadProfile, FunctionRoad, "
+                        "MeasuredRoad, features, sums), a class letter or a callable r(s) of the whole road "
+                        f"(approach + bridge + exit = {total:g} m), got {type(road).__name__}")
+    check_length(rfun, approach, L, exit_len)
+    shifted = ShiftedProfile(rfun, approach) if approach > 0 or not isinstance(rfun, RoadProfile) else rfun
+    return rfun, shifted, (rfun, approach, exit_len)
