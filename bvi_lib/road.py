@@ -77,7 +77,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.interpolate import CubicHermiteSpline
 
-from .checks import check_choice, check_number, check_seed
+from .checks import check_bool, check_choice, check_number, check_seed
 
 #: ISO 8608 geometric-mean ``G_d(n0)`` (m^3) at n0 = 0.1 cycle/m.
 ISO_CLASSES = {c: 16e-6 * 4**i for i, c in enumerate("ABCDEFGH")}
@@ -98,6 +98,9 @@ class Road:
     # ``length`` and ``spacing`` are set by every subclass (no class defaults: a dataclass
     # subclass such as RoadProfile would take them as its fields' defaults).
     sampling = None
+    #: True for a road with slope discontinuities (the solver then uses step-centred
+    #: secant rates of the road, see :func:`bvi_lib.simulate.axle_tables`).
+    kinked = False
     units = "m (elevation, upward positive) of s in m from the start of the road"
 
     @property
@@ -140,7 +143,7 @@ class RoadSum(Road):
 
     ``length`` is the shortest of the parts' (a local feature is defined
     everywhere), ``spacing`` the finest, ``sampling`` the coarsest measured
-    one; the fingerprint does not depend on the order of the parts.
+    one; it is ``kinked`` if a part is; the fingerprint does not depend on the order of the parts.
 
     Parameters
     ----------
@@ -161,6 +164,7 @@ class RoadSum(Road):
         self.spacing = min(p.spacing for p in flat)
         measured = [p.sampling for p in flat if p.sampling is not None]
         self.sampling = max(measured) if measured else None
+        self.kinked = any(p.kinked for p in flat)
         h = hashlib.sha256(b"RoadSum")
         for fp in sorted(p.fingerprint for p in flat):
             h.update(fp.encode())
@@ -410,9 +414,14 @@ class FunctionRoad(Road):
         ``dr/ds`` (vectorised); central differences otherwise.
     name : str, optional
         Shown in ``repr`` (default: the function's name).
+    kinked : bool
+        The function has slope discontinuities (a ramp, a step smoothed by
+        a corner): the solver then integrates it with secant rates
+        (:func:`bvi_lib.simulate.axle_tables`).  Default False.
     """
 
-    def __init__(self, function, length: float, spacing: float = 0.1, slope=None, name: str | None = None):
+    def __init__(self, function, length: float, spacing: float = 0.1, slope=None, name: str | None = None,
+                 kinked: bool = False):
         if not callable(function) or isinstance(function, type):
             raise TypeError(f"function must be a callable r(s) (an instance, not a class), got {function!r:.80}")
         if slope is not None and not callable(slope):
@@ -423,12 +432,13 @@ class FunctionRoad(Road):
         if self.spacing > self.length:
             raise ValueError(f"spacing must be at most length = {self.length:g} m, got {spacing!r}")
         self.name = name or getattr(function, "__name__", type(function).__name__)
+        self.kinked = check_bool("kinked", kinked)
         grid = hermite_grid(self.length, self.spacing)
         r = _sample(function, grid, "the road function")
         dr = self._slope(grid, grid[1] - grid[0]) if slope is None else _sample(slope, grid, "the road's slope function", 1)
         self._grid, self._r, self._dr = grid, r, dr
         self._interp = CubicHermiteSpline(grid, r, dr)
-        h = hashlib.sha256(repr(("FunctionRoad", self.length, self.spacing)).encode())
+        h = hashlib.sha256(repr(("FunctionRoad", self.length, self.spacing, self.kinked)).encode())
         for a in (grid, r, dr):
             h.update(np.ascontiguousarray(a).tobytes())
         self._fingerprint = h.hexdigest()
@@ -495,6 +505,7 @@ class ShiftedProfile:
             raise ValueError(f"offset must satisfy 0 <= offset <= the profile length {profile.length:g} m, got {offset!r}")
         self.spacing = profile.spacing
         self.sampling = profile.sampling
+        self.kinked = profile.kinked
         self.fingerprint = hashlib.sha256(f"{profile.fingerprint}+{self.offset!r}".encode()).hexdigest()
 
     def __call__(self, x, derivative: int = 0) -> np.ndarray:

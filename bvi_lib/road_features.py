@@ -112,6 +112,7 @@ class Enveloped(Feature):
     """A feature made of level segments, ridden by a rigid wheel (the rolling-circle envelope)."""
 
     spacing = ENVELOPE_SPACING
+    kinked = True                      # where two arcs (or an arc and a level) meet
 
     def _segments(self):                      # pragma: no cover - every subclass gives its own
         raise NotImplementedError

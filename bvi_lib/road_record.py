@@ -100,6 +100,7 @@ class MeasuredRoad(Road):
         self.sampling = float(dx.max())
         self.spacing = float(dx.min())
         self._spline = CubicSpline(x, r) if interpolation == "cubic" else None
+        self.kinked = interpolation == "linear"
         h = hashlib.sha256(repr(("MeasuredRoad", self.start, self.interpolation)).encode())
         h.update(x.tobytes())
         h.update(r.tobytes())

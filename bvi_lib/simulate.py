@@ -405,7 +405,7 @@ def axle_tables(tables: Precomputation, road, initial: str, x, on, speed: float,
 
     Parameters
     ----------
-    off_road : (RoadProfile, approach, exit), optional
+    off_road : (Road, approach, exit), optional
         The whole road when it continues beyond the bridge: off the bridge
         the tires then follow it, ``u0 = w0(end) + r(x + approach) - r(end +
         approach)`` (continuous at the supports), flat beyond its ends.
@@ -418,11 +418,31 @@ def axle_tables(tables: Precomputation, road, initial: str, x, on, speed: float,
         Mode values and slopes (zero off the bridge).
     u0, du0 : ndarray, shape (n_steps, n_axles)
         Road elevation without the dynamic deflection (initial deflection +
-        roughness; off the bridge, the level of the bridge end) and its time rate.
+        roughness; off the bridge, the level of the bridge end) and its time
+        rate.  For a road with slope discontinuities (``road.kinked``: joints,
+        potholes, linearly interpolated records) the rate is the step-centred
+        secant ``(u0(t + dt/2) - u0(t - dt/2))/dt``: Newmark's trapezoidal rule
+        then integrates the damper force ``c u0'`` to the increments of ``u0``
+        across a kink, where the exact one-sided slope left an error of up to
+        ``c |jump of u0'| dt`` in the impulse (30 % of a joint's response at
+        dt = 1e-4 s, tested).
     """
     L = tables.bridge.length
     profile = tables.profile(road, initial)
     phi, dphi = tables.axle_modes(x, on, (speed, dt, x.shape[0], tuple(offsets), float(x[0, 0])))   # x[0, 0]: approach
+    u0, du0 = road_levels(profile, x, on, L, speed, off_road)
+    if getattr(road, "kinked", False):
+        h = 0.5 * speed * dt
+        ahead, behind = x + h, x - h
+        du0 = (road_levels(profile, ahead, (ahead >= 0) & (ahead <= L), L, speed, off_road)[0]
+               - road_levels(profile, behind, (behind >= 0) & (behind <= L), L, speed, off_road)[0]) / dt
+    return phi, dphi, u0, du0
+
+
+def road_levels(profile, x, on, L: float, speed: float, off_road=None):
+    """Road elevation ``u0`` under the axles at positions `x` (on the bridge from the
+    :func:`~bvi_lib.precompute.profile_table` `profile`, off it flat or following `off_road`,
+    see :func:`axle_tables`) and its time rate ``du0``, each of x's shape (n_steps, n_axles)."""
     u0 = np.zeros(x.shape)
     du0 = np.zeros_like(u0)
     u_in, _ = profile(np.array([0.0]))
@@ -435,7 +455,7 @@ def axle_tables(tables: Precomputation, road, initial: str, x, on, speed: float,
         u0[~m & (x[:, kk] > L), kk] = u_out[0]
     if off_road is not None:
         _follow_off_road(u0, du0, x, on, L, speed, u_in[0], u_out[0], *off_road)
-    return phi, dphi, u0, du0
+    return u0, du0
 
 
 def _follow_off_road(u0, du0, x, on, L, speed, u_in, u_out, profile, approach, exit_len):
