@@ -4,6 +4,7 @@ shows (and does not raise) a redraw error, and builds no Output widget (the nbcl
 import numpy as np
 import pytest
 
+import bvi_lib as bvi
 from bvi_lib import thesis
 from bvi_lib.panels import Control, Panel, View, live_default, steady_ylim
 
@@ -269,3 +270,29 @@ def test_live_default_follows_environment(monkeypatch):
     monkeypatch.setenv("BVI_PANELS", "sometimes")
     with pytest.raises(ValueError, match="BVI_PANELS"):
         live_default()
+
+
+def test_chapter4_panel_offers_a_users_roads():
+    """A user's roads join the road choices (seed then inactive); the drawn spectrum is the one
+    simulate gives on that road, and differs from the smooth road's."""
+    x = np.arange(0.0, 60.5, 0.05)
+    record = bvi.MeasuredRoad(x, 2e-3 * np.sin(2 * np.pi * x / 2.0))
+    joints = bvi.joints_at_supports(thesis.chapter4_bridge(100.0), 0.0, step=0.0, gap=0.05)
+    panel = thesis.panels.chapter4_panel(levels=(100,), roads={"record": record, "joints": joints})
+    road = next(c for c in panel.controls if c.name == "road_class")
+    assert road.options[-2:] == ("record", "joints")
+    assert panel.inactive({"road_class": "record"}) == {"seed"} and panel.inactive({"road_class": "B"}) == set()
+    state = dict(level=100, v=10.0, mass=1000.0, freq=2.0, seed=1)
+    rec, smooth = panel.compute(road_class="record", **state), panel.compute(road_class="S", **state)
+    b = thesis.chapter4_bridge(100)
+    direct = bvi.simulate(b, bvi.QuarterCar(mv=1000.0, kv=1000.0 * (2 * np.pi * 2.0) ** 2), 10.0, dt=thesis.panels.PANEL_DT,
+                          n_modes=10, road=record, modes=bvi.Precomputation(bvi.modal_analysis(b, 10, "ritz",
+                          n_functions=thesis.RITZ_FUNCTIONS["Table 4.1"])))
+    f, A = bvi.amplitude_spectrum(direct.vehicle_acceleration, direct.dt)
+    np.testing.assert_allclose(rec[100][1], A, rtol=1e-9, atol=1e-12 * A.max())
+    assert np.abs(rec[100][1] - smooth[100][1]).max() > 0.1 * A.max()
+    _check_figure(panel.figure(road_class="joints"))
+    with pytest.raises(ValueError, match="ISO letters"):
+        thesis.panels.chapter4_panel(roads={"A": record})
+    with pytest.raises(ValueError, match="needs 0 \\+ 60 \\+ 0 = 60 m"):
+        thesis.panels.chapter4_panel(roads={"short": bvi.MeasuredRoad(x[:100], x[:100] * 0)})

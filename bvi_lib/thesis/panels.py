@@ -27,10 +27,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..checks import check_instance
 from ..metrics import amplitude_spectrum
 from ..panels import Control, Panel, View, steady_ylim
 from ..precompute import PrecomputationCache
-from ..road import RoadProfile
+from ..road import ISO_CLASSES, Road, RoadProfile, check_length
 from ..simulate import simulate
 from ..vehicles import QuarterCar
 from . import params as thesis
@@ -43,8 +44,34 @@ MAX_POINTS = 1500
 GHOST = {"color": "0.55", "lw": 1.0, "alpha": 0.55}
 
 
-def _road(road_class: str, length: float, seed: int):
+def _road(road_class: str, length: float, seed: int, roads=None):
+    """None for "S" (smooth), a user road by its name in `roads`, else the ISO class's RoadProfile."""
+    if roads and road_class in roads:
+        return roads[road_class]
     return None if road_class == "S" else RoadProfile(road_class, length, seed=int(seed))
+
+
+def _user_roads(roads, length: float) -> dict:
+    """`roads` ({name: Road}) checked: names that are no ISO letter, roads that cover the bridge."""
+    roads = dict(roads or {})
+    for name, road in roads.items():
+        if not isinstance(name, str) or name in ("S", *ISO_CLASSES):
+            raise ValueError(f"roads: names must be strings other than 'S' and the ISO letters, got {name!r}")
+        check_instance(f"roads[{name!r}]", road, Road, "(a bvi_lib Road: RoadProfile, FunctionRoad, MeasuredRoad, ...)")
+        check_length(road, 0.0, length, 0.0)
+    return roads
+
+
+def _iso_seeded(values) -> bool:
+    return values["road_class"] in ISO_CLASSES
+
+
+def _road_label(values, smooth="smooth road") -> str:
+    if values["road_class"] == "S":
+        return smooth
+    if not _iso_seeded(values):
+        return f"road {values['road_class']}"
+    return f"road {values['road_class']} (seed {values['seed']})"
 
 
 def _thin(*arrays):
@@ -67,7 +94,7 @@ def _memo(fn, size: int = 256):
 
 
 def _seed_inactive(values) -> set:
-    return {"seed"} if values["road_class"] == "S" else set()
+    return set() if _iso_seeded(values) else {"seed"}
 
 
 # ---------------------------------------------------------------- Chapter 2
@@ -158,7 +185,8 @@ def chapter2_panel(dt: float = PANEL_DT, n_modes: int = 10, method: str = "ritz"
 # ---------------------------------------------------------------- Chapter 3
 
 def _ch3_label(values) -> str:
-    road = "" if values["road_class"] == "S" else f", road {values['road_class']} #{int(values['seed'])}"
+    road = "" if values["road_class"] == "S" else (f", road {values['road_class']} #{int(values['seed'])}"
+                                                   if _iso_seeded(values) else f", road {values['road_class']}")
     return f"{values['settlement_case']} {1e3 * values['magnitude']:.0f} mm, {values['v']:g} m/s{road}"
 
 
@@ -200,30 +228,34 @@ class _Chapter3View(View):
                 self.prev[k].set_label("previous: " + _ch3_label(previous[1]))
             steady_ylim(self.axes[k], y, y0, *(() if previous is None else (py,)))
             self.axes[k].legend(fontsize=8, loc="lower left")
-        road = "smooth road" if values["road_class"] == "S" else f"road {values['road_class']} (seed {values['seed']})"
+        road = _road_label(values)
         self.axes[0].set_title(f"{values['v']:g} m/s, {road}", fontsize=10)
 
 
-def chapter3_panel(dt: float = PANEL_DT, car=None) -> Panel:
-    """Chapter 3 panel: Section 3.4.2 bridge, settlement and roughness (Figs. 3.7-3.18)."""
+def chapter3_panel(dt: float = PANEL_DT, car=None, roads=None) -> Panel:
+    """Chapter 3 panel: Section 3.4.2 bridge, settlement and roughness (Figs. 3.7-3.18).
+
+    `roads` ({name: Road}, optional) adds a user's roads (a measured record, a profile with
+    joints, ...) to the road choices, on the 36 m bridge (road coordinate = x)."""
+    roads = _user_roads(roads, 36.0)
     tables = {}                                   # modal bases, see thesis.chapter3_crossing
 
     def crossing(case, v, road, magnitude=thesis.CH3_SETTLEMENT):
         return chapter3_crossing(case, float(v), road=road, dt=dt, settlement=max(magnitude, 1e-9),
                                  histories=True, tables_cache=tables, car=car)
 
-    reference = _memo(lambda v, road_class, seed: crossing("No", v, _road(road_class, 36.0, seed)))
+    reference = _memo(lambda v, road_class, seed: crossing("No", v, _road(road_class, 36.0, seed, roads)))
 
     def compute(settlement_case, magnitude, v, road_class, seed):
-        seed = 0 if road_class == "S" else int(seed)
-        r = crossing(settlement_case, v, _road(road_class, 36.0, seed), magnitude)
+        seed = int(seed) if road_class in ISO_CLASSES else 0
+        r = crossing(settlement_case, v, _road(road_class, 36.0, seed, roads), magnitude)
         return r, reference(float(v), road_class, seed)
 
     return Panel(compute, _Chapter3View((car or thesis.half_car()).s1 + (car or thesis.half_car()).s2), [
         Control.choice("settlement_case", "settled", "Left", ["Left", "Center"]),
         Control.slider("magnitude", "settl. m", 0.072, 0.0, 0.072, 0.006, fmt=".3f"),
         Control.slider("v", "speed m/s", 30.0, 10.0, 40.0, 5.0),
-        Control.choice("road_class", "road", "S", ["S", "A", "B", "C"]),
+        Control.choice("road_class", "road", "S", ["S", "A", "B", "C", *roads]),
         Control.slider("seed", "seed", 1, 0, 99, 1),
     ], inactive=_seed_inactive, name="chapter3")
 
@@ -266,25 +298,28 @@ class _Chapter4View(View):
             pf, pA = previous[0][int(previous[1]["level"])]
             shown.append(pA[pf <= fmax])
         steady_ylim(self.ax, *shown)
-        road = "smooth road" if values["road_class"] == "S" else f"road {values['road_class']} (seed {values['seed']})"
+        road = _road_label(values)
         self.ax.set_title(f"quarter car {values['mass']:.0f} kg, {values['freq']:.2f} Hz at {values['v']:g} m/s, {road}",
                           fontsize=10)
         self.ax.legend(fontsize=8, loc="upper right")
 
 
-def chapter4_panel(dt: float = PANEL_DT, n_modes: int = 10, levels=thesis.CH4_LEVELS) -> Panel:
-    """Chapter 4 panel: Section 4.4.2 bridge, quarter car, spectra vs prestress (Figs. 4.17-4.24)."""
+def chapter4_panel(dt: float = PANEL_DT, n_modes: int = 10, levels=thesis.CH4_LEVELS, roads=None) -> Panel:
+    """Chapter 4 panel: Section 4.4.2 bridge, quarter car, spectra vs prestress (Figs. 4.17-4.24).
+
+    `roads` ({name: Road}, optional) adds a user's roads to the road choices, on the 60 m bridge."""
+    roads = _user_roads(roads, 60.0)
     modes_of = PrecomputationCache(n_modes, "ritz", thesis.RITZ_FUNCTIONS["Table 4.1"])
 
     @_memo
     def spectrum(level, v, mass, freq, road_class, seed):
         qv = QuarterCar(mv=mass, kv=mass * (2 * np.pi * freq) ** 2)
         b = thesis.chapter4_bridge(level)
-        r = simulate(b, qv, v, dt=dt, modes=modes_of(b), road=_road(road_class, 60.0, seed))
+        r = simulate(b, qv, v, dt=dt, modes=modes_of(b), road=_road(road_class, 60.0, seed, roads))
         return amplitude_spectrum(r.vehicle_acceleration, r.dt)
 
     def compute(level, v, mass, freq, road_class, seed):
-        seed = 0 if road_class == "S" else int(seed)
+        seed = int(seed) if road_class in ISO_CLASSES else 0
         wanted = sorted(set(int(lv) for lv in levels) | {int(level)})
         return {lv: spectrum(lv, float(v), float(mass), float(freq), road_class, seed) for lv in wanted}
 
@@ -293,6 +328,6 @@ def chapter4_panel(dt: float = PANEL_DT, n_modes: int = 10, levels=thesis.CH4_LE
         Control.slider("v", "speed m/s", 10.0, 5.0, 40.0, 5.0),
         Control.log("mass", "m_v kg", 1000.0, 100.0, 10000.0, 0.25, fmt=".0f"),
         Control.log("freq", "f_v Hz", 0.32, 0.1, 10 ** 1.1, 0.05, fmt=".2f"),
-        Control.choice("road_class", "road", "A", ["S", "A", "B", "C"]),
+        Control.choice("road_class", "road", "A", ["S", "A", "B", "C", *roads]),
         Control.slider("seed", "seed", 1, 0, 99, 1),
     ], inactive=_seed_inactive, name="chapter4")
