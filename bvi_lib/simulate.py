@@ -18,6 +18,10 @@ deflection ``w = sum W_i(x) q_i(t)``, with the contact velocity
 the road is rigid and flat at the level of the bridge end (entry level
 ``w_0(0) + r(0)``, exit level ``w_0(L) + r(L)``), so a settled left support
 gives no jump: the vehicle starts in static equilibrium on the approach.
+With ``approach_length``/``exit_length`` and a :class:`~bvi_lib.road.Road`
+of the whole road the tires follow it off the bridge too, at
+``w_0(0) + r(s)`` on the approach and ``w_0(L) + r(s)`` on the exit
+(``s`` the road coordinate from the start of the approach).
 
 Precomputation
 --------------
