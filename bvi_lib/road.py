@@ -107,6 +107,10 @@ class Road:
     def fingerprint(self) -> str:             # pragma: no cover - every subclass sets it
         raise NotImplementedError
 
+    def __call__(self, x, derivative: int = 0) -> np.ndarray:     # pragma: no cover - every subclass
+        """Elevation ``r(s)`` (m, up +) or slope ``dr/ds`` at road coordinates `x` (m), shape (n_x,)."""
+        raise NotImplementedError
+
     def fast(self, x, derivative: int = 0) -> np.ndarray:
         """Like :meth:`__call__` (subclasses may interpolate); used by the solver."""
         return self(x, derivative)
