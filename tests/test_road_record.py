@@ -108,3 +108,32 @@ def test_samples_are_validated():
         bvi.MeasuredRoad(x, np.zeros(10), start=9.0)
     with pytest.raises(ValueError, match="interpolation"):
         bvi.MeasuredRoad(x, np.zeros(10), interpolation="akima")
+
+
+def test_a_sweep_over_a_measured_road_is_stored_under_its_fingerprint(tmp_path):
+    """bvi.sweep with the road in its key: the same record reuses the stored chunks, a record that
+    differs in one sample does not (the key holds road.fingerprint)."""
+    bridge = thesis.chapter4_bridge(100.0)
+    car = thesis.table_4_2_quarter_car(1)
+    x = np.arange(0.0, 70.0, 0.05)
+    calls = []
+
+    def peak(v, road):
+        calls.append(v)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)
+            return float(np.abs(bvi.simulate(bridge, car, v, dt=2e-3, n_modes=2, road=road, approach_length=5.0,
+                                             exit_length=4.0).vehicle_acceleration).max())
+
+    def run(road):
+        return bvi.sweep(lambda v: peak(v, road), {"v": [10.0, 15.0]}, client=None, progress=False,
+                         store=tmp_path / "sweeps", key={"road": road})
+    a = bvi.MeasuredRoad(x, wave(x))
+    first = run(a)
+    assert len(calls) == 2
+    again = run(bvi.MeasuredRoad(x, wave(x)))
+    assert len(calls) == 2 and again.result(v=15.0) == first.result(v=15.0)
+    r2 = wave(x)
+    r2[300] += 1e-3
+    run(bvi.MeasuredRoad(x, r2))
+    assert len(calls) == 4
