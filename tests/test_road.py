@@ -114,3 +114,22 @@ def test_callable_road_sampled_on_the_bridge_only():
         return 1e-3 * np.sqrt(x)
     bvi.simulate(thesis.chapter3_bridge(), bvi.QuarterCar(1000.0, 4e5, 1e3), 20.0, dt=1e-3, n_modes=4, road=r)
     assert min(s[0] for s in seen) >= 0.0 and max(s[1] for s in seen) <= 36.0
+
+
+def test_function_road_table_identity_and_bad_input():
+    """The Hermite table a FunctionRoad hands the solver is within (2 pi h/lambda)^4/384 of the
+    function (h = spacing/20); equal samples are equal roads; NaN, a class or a bad spacing are refused."""
+    f = lambda s: 1e-3 * np.sin(2 * np.pi * s / 0.5)          # noqa: E731, lambda = spacing * 5
+    road = bvi.FunctionRoad(f, 20.0, spacing=0.1)
+    s = np.random.default_rng(1).uniform(0, 20, 2000)
+    assert np.abs(road.fast(s) - f(s)).max() < 1e-3 * (2 * np.pi * 0.005 / 0.5) ** 4 / 384 * 1.01
+    np.testing.assert_allclose(road(s, 1), 1e-3 * 2 * np.pi / 0.5 * np.cos(2 * np.pi * s / 0.5), rtol=1e-6, atol=1e-9)
+    assert road == bvi.FunctionRoad(lambda u: 1e-3 * np.sin(2 * np.pi * u / 0.5), 20.0, spacing=0.1)
+    assert road != bvi.FunctionRoad(f, 20.0, spacing=0.05) and road(25.0)[0] == pytest.approx(f(20.0))
+    for bad, exc, match in [(lambda: bvi.FunctionRoad(lambda u: u * np.nan, 10.0), ValueError, "non-finite"),
+                            (lambda: bvi.FunctionRoad(bvi.RoadProfile, 10.0), TypeError, "not a class"),
+                            (lambda: bvi.FunctionRoad(f, 10.0, spacing=20.0), ValueError, "spacing"),
+                            (lambda: bvi.FunctionRoad(f, -1.0), ValueError, "length"),
+                            (lambda: road(1.0, 2), ValueError, "derivative")]:
+        with pytest.raises(exc, match=match):
+            bad()
