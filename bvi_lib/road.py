@@ -70,7 +70,6 @@ start of the road).
 from __future__ import annotations
 
 import hashlib
-import math
 import warnings
 from dataclasses import dataclass, field
 
@@ -439,7 +438,10 @@ class FunctionRoad(Road):
         self.kinked = check_bool("kinked", kinked)
         grid = hermite_grid(self.length, self.spacing)
         r = _sample(function, grid, "the road function")
-        dr = self._slope(grid, grid[1] - grid[0]) if slope is None else _sample(slope, grid, "the road's slope function", 1)
+        if slope is None:
+            dr = self._slope(grid, grid[1] - grid[0])
+        else:
+            dr = _sample(slope, grid, "the road's slope function", 1)
         self._grid, self._r, self._dr = grid, r, dr
         self._interp = CubicHermiteSpline(grid, r, dr)
         h = hashlib.sha256(repr(("FunctionRoad", self.length, self.spacing, self.kinked)).encode())
@@ -450,7 +452,8 @@ class FunctionRoad(Road):
     def _slope(self, s, h):
         d = 1e-3 * h
         lo, hi = np.clip(s - d, 0.0, self.length), np.clip(s + d, 0.0, self.length)
-        return (_sample(self.function, hi, "the road function") - _sample(self.function, lo, "the road function")) / (hi - lo)
+        what = "the road function"
+        return (_sample(self.function, hi, what) - _sample(self.function, lo, what)) / (hi - lo)
 
     @property
     def fingerprint(self) -> str:

@@ -234,7 +234,8 @@ def joints_at_supports(bridge, approach_length: float = 0.0, step=0.0, gap: floa
     if not idx or any(i < 0 or i >= xs.size for i in idx) or len(set(idx)) != len(idx):
         raise ValueError(f"supports must be distinct support numbers 0..{xs.size - 1}, got {supports!r}")
     a = check_number("approach_length [m]", approach_length, positive=False)
-    steps = np.broadcast_to(np.asarray(step, dtype=float), (len(idx),)) if np.ndim(step) == 0 else np.asarray(step, float)
+    steps = np.asarray(step, dtype=float)
+    steps = np.full(len(idx), float(steps)) if steps.ndim == 0 else steps.ravel()
     if steps.shape != (len(idx),):
         raise ValueError(f"step must be one value or one per joint ({len(idx)}), got {len(steps)}")
     joints = [Joint(a + xs[i], float(h), gap, wheel_radius) for i, h in zip(idx, steps)]
