@@ -11,11 +11,27 @@ in order:
    - ``serial``: never start or use a cluster (debugging, the test session);
    - ``local``: the local cluster below, even for small sweeps;
 
-3. otherwise (``"auto"``) a :class:`distributed.LocalCluster` with one
-   single-threaded worker *process* per core (the numba loop holds the GIL
-   and is single-threaded, so processes, not threads, give the speed-up),
-   started on demand the first time a sweep is big enough to pay for it
-   and reused by every later sweep of the process.
+3. otherwise (``"auto"``) a local cluster with one single-threaded worker
+   *process* per core (the numba loop holds the GIL and is single-threaded,
+   so processes, not threads, give the speed-up), started on demand the
+   first time a sweep is big enough to pay for it and reused by every later
+   sweep of the process.
+
+The local cluster needs no ``if __name__ == "__main__":`` guard.  Its
+scheduler runs in this process (as in :class:`distributed.LocalCluster`),
+but each worker is a separate program, ``python -m dask spec <scheduler>``
+(:class:`distributed.deploy.subprocess.SubprocessWorker`, a Dask nanny
+inside), started with ``subprocess`` rather than ``multiprocessing``: it
+never re-imports the caller's ``__main__``, so a plain script that sweeps
+at its top level works and runs on every core.  (``LocalCluster``'s
+nannies start their workers with multiprocessing's *spawn*, which re-runs
+an unguarded script's top level in every worker and fails.)  Functions
+defined in the script reach the workers by value (cloudpickle); the
+workers get this process's ``sys.path`` (``PYTHONPATH``) so that modules
+next to the script import there too.  Each worker watches this process
+and exits when it is gone, so a killed run leaves no workers behind.
+On Windows, where ``SubprocessWorker`` does not exist, the
+``LocalCluster`` is used (and scripts need the guard).
 
 Every wait is bounded: connecting or starting a cluster fails after
 ``BVI_DASK_TIMEOUT`` s (default 60) with a message naming the address.
@@ -28,11 +44,13 @@ from __future__ import annotations
 
 import atexit
 import os
+import re
 import sys
 import threading
 
 SCHEDULER_ENV = "BVI_DASK_SCHEDULER"
 TIMEOUT_ENV = "BVI_DASK_TIMEOUT"
+QUIET_ENV = "BVI_QUIET"
 
 #: Environment of the local workers.  Dask's nanny sets ``MALLOC_TRIM_THRESHOLD_=65536``
 #: (return freed memory to the OS at once), which also switches off glibc's adaptive
@@ -48,9 +66,41 @@ _clients: dict = {}          # address or "local" -> Client (one per process)
 
 
 def scheduler_setting() -> str:
-    """``BVI_DASK_SCHEDULER``: an address, ``"serial"``, ``"local"`` or ``"auto"`` (unset/empty)."""
+    """``BVI_DASK_SCHEDULER``: an address, ``"serial"``, ``"local"`` or ``"auto"`` (unset/empty).
+
+    Raises
+    ------
+    ValueError
+        If the value is none of these (an address is ``scheme://host:port`` or ``host:port``).
+    """
     value = os.environ.get(SCHEDULER_ENV, "").strip()
-    return value or "auto"
+    if value in ("", "auto"):
+        return "auto"
+    if value in ("serial", "local") or re.fullmatch(r"([a-z]+://)?[^\s/:]+:\d+/?", value) \
+            or re.fullmatch(r"[a-z]+://\[[0-9a-fA-F:]+\]:\d+/?", value):
+        return value
+    raise ValueError(f"{SCHEDULER_ENV} must be empty or 'auto', 'serial', 'local' or a Dask scheduler address "
+                     f"such as tcp://127.0.0.1:8786, got {value!r}")
+
+
+def quiet() -> bool:
+    """``BVI_QUIET``: whether progress bars and cluster notes are suppressed.
+
+    Unset, empty, ``0``, ``false``, ``no`` or ``off`` mean not quiet; ``1``, ``true``,
+    ``yes`` or ``on`` (any case) mean quiet.
+
+    Raises
+    ------
+    ValueError
+        For any other value (naming the variable).
+    """
+    value = os.environ.get(QUIET_ENV, "").strip().lower()
+    if value in ("", "0", "false", "no", "off"):
+        return False
+    if value in ("1", "true", "yes", "on"):
+        return True
+    raise ValueError(f"{QUIET_ENV} must be 1/true/yes/on (quiet) or 0/false/no/off/empty (not quiet), "
+                     f"got {os.environ.get(QUIET_ENV)!r}")
 
 
 def connect_timeout() -> float:
@@ -84,7 +134,7 @@ def on_worker() -> bool:
 
 
 def _say(msg: str) -> None:
-    if not os.environ.get("BVI_QUIET"):
+    if not quiet():
         print(msg, file=sys.stderr, flush=True)
 
 
@@ -105,15 +155,27 @@ def warm_worker() -> bool:
 
 
 def _warm(client) -> None:
-    """Run :func:`warm_worker` once on every worker, waiting at most :func:`connect_timeout`."""
+    """Run :func:`warm_worker` once on every worker, waiting at most :func:`connect_timeout`.
+
+    Raises
+    ------
+    TimeoutError
+        Naming how many workers did not finish, the time allowed and ``BVI_DASK_TIMEOUT``.
+    """
     from distributed import wait
+    t = connect_timeout()
     workers = list(client.scheduler_info(n_workers=-1).get("workers", {}))
     futs = [client.submit(warm_worker, workers=[w], pure=False, allow_other_workers=False) for w in workers]
-    done, pending = wait(futs, timeout=connect_timeout())
-    if pending:
-        raise TimeoutError(f"{len(pending)} of {len(futs)} Dask workers did not load bvi_lib within "
-                           f"{connect_timeout():g} s ({TIMEOUT_ENV})")
-    for f in done:
+    try:
+        wait(futs, timeout=t)                    # raises TimeoutError (it does not return the unfinished)
+    except TimeoutError:
+        pending = [f for f in futs if f.status == "pending"]
+        for f in futs:
+            f.cancel()
+        raise TimeoutError(f"{len(pending)} of {len(futs)} Dask workers did not load bvi_lib within {t:g} s "
+                           f"({TIMEOUT_ENV}); on a loaded machine or with a cold numba cache raise "
+                           f"{TIMEOUT_ENV}, or set {SCHEDULER_ENV}=serial to run sweeps in this process") from None
+    for f in futs:
         f.result()
 
 
@@ -143,16 +205,109 @@ def connect(address: str):
     return client
 
 
+#: Run by each local worker's nanny (``preload_nanny``): exit when the process that started the
+#: worker is gone (a killed sweep, a closed kernel), so no worker outlives its run.  The nanny's
+#: own worker process exits with it (Dask's parent-alive pipe).
+WATCH_PARENT = """
+import os, threading, time
+def dask_setup(nanny):
+    parent = os.getppid()
+    def watch():
+        while os.getppid() == parent:
+            time.sleep(1.0)
+        os._exit(0)
+    threading.Thread(target=watch, name="bvi-lib watch parent", daemon=True).start()
+"""
+
+
+def worker_environment() -> dict:
+    """Environment of a local worker program: this process's, plus
+
+    - ``PYTHONPATH``: this process's ``sys.path`` (absolute, in order), as a
+      multiprocessing *spawn* would give it, so modules found here import there;
+    - the nanny's ``pre-spawn-environ`` of :data:`WORKER_ENVIRON` (as Dask
+      configuration in ``DASK_DISTRIBUTED__NANNY__PRE_SPAWN_ENVIRON``), so the
+      worker process starts with those malloc settings;
+    - Dask's log level ``error`` for ``distributed`` (``DASK_LOGGING__DISTRIBUTED``,
+      unless set): the workers' start-up chatter stays out of a script's output.
+    """
+    env = dict(os.environ)
+    env.setdefault("DASK_LOGGING__DISTRIBUTED", "error")
+    paths = [os.path.abspath(p) if p else os.getcwd() for p in sys.path]
+    env["PYTHONPATH"] = os.pathsep.join(dict.fromkeys(paths))
+    pre = {k.rsplit(".", 1)[1]: v for k, v in WORKER_ENVIRON.items()}
+    env["DASK_DISTRIBUTED__NANNY__PRE_SPAWN_ENVIRON"] = repr(pre)
+    return env
+
+
+def subprocess_workers() -> bool:
+    """Whether local workers are separate programs (not Windows: Dask's ``SubprocessWorker``
+    does not run there)."""
+    return os.name == "posix"
+
+
+def _worker_class():
+    """:class:`distributed.deploy.subprocess.SubprocessWorker` started with
+    :func:`worker_environment` (the base class passes none) and no stdin."""
+    import asyncio
+    import json
+    import subprocess
+
+    from distributed.deploy.subprocess import SubprocessWorker
+
+    class ScriptSafeWorker(SubprocessWorker):
+        async def _start(self) -> None:
+            cmd = [sys.executable, "-m", "dask", "spec", self.scheduler, "--spec",
+                   json.dumps({"cls": self.worker_class, "opts": self.worker_kwargs})]
+            self.process = await asyncio.create_subprocess_exec(*cmd, env=worker_environment(),
+                                                                stdin=subprocess.DEVNULL)
+
+    return ScriptSafeWorker
+
+
+def start_local_cluster(n: int):
+    """A cluster of `n` single-threaded local workers and its client, every worker warmed.
+
+    On POSIX the scheduler runs in this process and each worker is a program of its own
+    (module docstring); elsewhere a :class:`distributed.LocalCluster`.  Bounded by
+    :func:`connect_timeout`.
+    """
+    import dask
+    from distributed import Client, LocalCluster, Scheduler, SpecCluster
+    t = connect_timeout()
+    if subprocess_workers():
+        worker = {"cls": _worker_class(),
+                  "options": {"worker_class": "distributed.Nanny",
+                              "worker_kwargs": {"nthreads": 1, "host": "127.0.0.1", "silence_logs": 40,
+                                                "dashboard": False, "preload_nanny": [WATCH_PARENT]}}}
+        cluster = SpecCluster(scheduler={"cls": Scheduler,
+                                         "options": {"host": "127.0.0.1", "port": 0,
+                                                     "dashboard_address": "127.0.0.1:0"}},
+                              workers={i: worker for i in range(n)}, worker=worker,
+                              silence_logs=40, name="bvi_lib local cluster")
+    else:
+        with dask.config.set(WORKER_ENVIRON):
+            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
+                                   dashboard_address="127.0.0.1:0", timeout=t, silence_logs=40)
+    client = None
+    try:
+        client = Client(cluster, timeout=t)
+        client.wait_for_workers(n, timeout=t)
+        _warm(client)
+    except BaseException:
+        _close(client, cluster)
+        raise
+    return client
+
+
 def local_client(n_workers: int | None = None):
-    """The process's :class:`distributed.LocalCluster` client, started on first use.
+    """The process's local cluster client (module docstring), started on first use.
 
     Parameters
     ----------
     n_workers : int, optional
         Worker processes (default: one per core), each single-threaded.
     """
-    import dask
-    from distributed import Client, LocalCluster
     with _lock:
         client = _clients.pop("local", None)
         if client is not None and client.status == "running":
@@ -162,21 +317,14 @@ def local_client(n_workers: int | None = None):
             _close(client)
         n = n_workers or n_cores()
         try:
-            with dask.config.set(WORKER_ENVIRON):
-                cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
-                                       dashboard_address="127.0.0.1:0", timeout=connect_timeout(),
-                                       silence_logs=40)
+            client = start_local_cluster(n)
         except (OSError, TimeoutError, RuntimeError) as exc:
+            hint = ("" if subprocess_workers() else "; in a script, sweep under 'if __name__ == \"__main__\":' "
+                    "(the workers are spawned)")
             raise RuntimeError(f"could not start a local Dask cluster of {n} workers within "
-                               f"{connect_timeout():g} s ({TIMEOUT_ENV}): {exc}; in a script, sweep under "
-                               f"'if __name__ == \"__main__\":' (the workers are spawned), or set "
-                               f"{SCHEDULER_ENV}=serial to run sweeps in this process") from exc
-        try:
-            client = Client(cluster, timeout=connect_timeout())
-            _warm(client)
-        except BaseException:
-            _close(locals().get("client"), cluster)
-            raise
+                               f"{connect_timeout():g} s ({TIMEOUT_ENV}): {type(exc).__name__}: {exc}{hint}; "
+                               f"raise {TIMEOUT_ENV}, or set {SCHEDULER_ENV}=serial to run sweeps in this "
+                               f"process") from exc
         _clients["local"] = client
     _say(f"bvi_lib: started a local Dask cluster, {n} single-threaded worker processes "
          f"(dashboard: {client.dashboard_link})")

@@ -44,7 +44,7 @@ What makes a sweep trustworthy
   stored.  (Serially there is no wait: the points run in this process.)
 
 A text progress bar (tqdm, on stderr) is shown in interactive use; it is
-suppressed when ``BVI_QUIET`` is set (``python3 -m bvi_lib reproduce`` and
+suppressed when ``BVI_QUIET`` is 1 (:func:`bvi_lib.cluster.quiet`; ``python3 -m bvi_lib reproduce`` and
 the test session set it), so papermill and nbval runs stay quiet.  It is
 never a widget: a widget progress bar would leave widget views in a saved
 notebook ("model not found" when reopened).
@@ -86,10 +86,6 @@ class SweepError(RuntimeError):
     def __init__(self, message, failures):
         super().__init__(message)
         self.failures = failures
-
-
-def _quiet() -> bool:
-    return bool(os.environ.get("BVI_QUIET"))
 
 
 def chunk_size(n_points: int, n_workers: int) -> int:
@@ -256,7 +252,7 @@ def sweep(func, grid: dict, progress: bool | None = None, desc: str = "", *, see
     grid : dict {name: sequence}
         Values of each parameter; the product is taken in insertion order.
     progress : bool, optional
-        Show a progress bar (default: unless ``BVI_QUIET`` is set).
+        Show a progress bar (default: unless ``BVI_QUIET`` is 1).
     desc : str
         Label of the progress bar.
     seed : int or numpy.random.SeedSequence, optional
@@ -308,7 +304,7 @@ def sweep(func, grid: dict, progress: bool | None = None, desc: str = "", *, see
     chunks = ChunkStore(store, _fingerprint(func, names, combos, seed_key, key)) if store is not None else None
     done = chunks.load() if chunks is not None else {}
     todo = [i for i in range(len(params)) if i not in done]
-    show = (not _quiet()) if progress is None else progress
+    show = (not cluster.quiet()) if progress is None else progress
     bar = tqdm(total=len(params), initial=len(done), desc=desc or "sweep", leave=False, file=sys.stderr,
                disable=not show)
     failures = {}

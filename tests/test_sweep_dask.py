@@ -285,3 +285,74 @@ def test_fingerprint_sees_bound_and_default_arguments():
     assert fp(h) != fp(g)                                            # same code, other default
     with pytest.raises(TypeError, match="exact"):
         fp(partial(g, k=object()))
+
+
+# --- issue 25: a plain script needs no main guard ------------------------------------------------------------
+
+#: A user's script: a sweep long enough (16 points of 0.5 s: 7.5 s serially, estimated from its first
+#: point) for "auto" to start the local cluster, then the README's posterior example with a small
+#: likelihood table (5 levels x 16 passes; the README uses the default 15 x 100).
+PLAIN_SCRIPT = '''
+import json, os, sys, time
+import numpy as np
+import bvi_lib as bvi
+from bvi_lib import identify, drive_by
+
+def slow(i, seed_sequence):
+    time.sleep(0.5)
+    return os.getpid(), float(np.random.default_rng(seed_sequence).normal())
+
+rows = bvi.sweep(slow, {"i": range(16)}, seed=25)
+model = drive_by.base_model()
+passes = model.passes(70.0, 2, seed=1)
+post = identify.prestress_posterior(passes, vehicle=bvi.QuarterCar(mv=1000.0, kv=4.0e4, cv=0.0),
+                                    speed=10.0, dt=1e-3, bridge_of=drive_by.bridge_map("effective"),
+                                    road_of=drive_by.road_map("A"), levels=np.arange(0.0, 141.0, 2.0),
+                                    noise_std=0.0, cache_dir=sys.argv[1], n_sims=16,
+                                    table_levels=[0.0, 35.0, 70.0, 105.0, 140.0])
+print(json.dumps({"sweep": [r["result"][1] for r in rows],
+                  "elsewhere": sorted({r["result"][0] for r in rows} - {os.getpid()}) != [],
+                  "posterior": [post.mean, post.map, *post.interval(0.95)],
+                  "density": post.density.tolist()}))
+'''
+
+
+def run_script(tmp_path, name, guarded, scheduler):
+    """Run PLAIN_SCRIPT (as written, or under a main guard) in a fresh folder with a fresh cache;
+    `scheduler` None = BVI_DASK_SCHEDULER unset ("auto", as for a user)."""
+    folder = tmp_path / name
+    folder.mkdir()
+    text = PLAIN_SCRIPT
+    if guarded:
+        head, body = text.split("def slow", 1)
+        text = head + 'if __name__ == "__main__":\n' + textwrap.indent("def slow" + body, "    ")
+    (folder / "check.py").write_text(text)
+    env = {k: v for k, v in os.environ.items() if k != "BVI_DASK_SCHEDULER"}
+    env.update(BVI_QUIET="1", BVI_DASK_TIMEOUT="300")          # a loaded 2-core machine starts workers slowly
+    if scheduler:
+        env["BVI_DASK_SCHEDULER"] = scheduler
+    out = subprocess.run([sys.executable, "check.py", str(folder / "cache")], cwd=folder, env=env,
+                         capture_output=True, text=True, timeout=900)
+    assert out.returncode == 0, out.stderr[-3000:]
+    import json
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+@pytest.fixture(scope="module")
+def guarded_result(tmp_path_factory):
+    return run_script(tmp_path_factory.mktemp("guarded"), "guarded", True, None)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("scheduler", [None, "local"])
+def test_plain_script_without_main_guard(tmp_path, guarded_result, scheduler):
+    """Issue 25: an unguarded script whose sweep takes over 5 s, and the README's posterior example,
+    exit 0 with the results of the guarded script (independent check: the guarded run, which also
+    worked before the local workers became separate programs), under "auto" and under
+    BVI_DASK_SCHEDULER=local; and the sweep really ran on other processes (the local cluster)."""
+    got = run_script(tmp_path, "plain", False, scheduler)
+    assert got["elsewhere"] and guarded_result["elsewhere"]
+    assert got["sweep"] == guarded_result["sweep"]                                   # bitwise
+    np.testing.assert_allclose(got["posterior"], guarded_result["posterior"], rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(got["density"], guarded_result["density"], rtol=1e-12, atol=1e-300)
+    assert 0.0 < got["posterior"][0] < 140.0
