@@ -31,7 +31,26 @@ What makes a sweep trustworthy
   package's code (:func:`bvi_lib.cache.code_fingerprint`).  A sweep that
   was interrupted (Ctrl-C, a killed worker or process) finds the stored
   points and computes only the others; an unreadable chunk file is
-  discarded with a :class:`~bvi_lib.cache.CacheWarning`.
+  moved to the store's ``quarantine/`` with a :class:`~bvi_lib.cache.CacheWarning`.
+- **A store never executes what it loads.**  Chunks are ``.npz`` files read
+  with ``allow_pickle=False``: the results as JSON (numbers exact, in
+  hexadecimal) plus numeric/string arrays (:func:`bvi_lib.cache.to_storable`:
+  numbers, strings, arrays, tuples, lists, dicts, ``bvi_lib`` dataclasses).
+  A result of another kind is not stored (one warning; the sweep still
+  returns it, it is only not resumable).
+
+Trust model of a store
+----------------------
+Anyone who can write into a store folder (a shared cluster cache, an
+``output/cache`` handed on) can change the *numbers* a resumed sweep
+returns -- the fingerprint in a chunk is a checksum of the inputs, not a
+secret -- but cannot make this process run code: nothing is unpickled, and
+the only classes looked up are ``bvi_lib``'s own dataclasses, rebuilt field
+by field without calling their constructors.  A store is therefore as
+trustworthy as the people who can write to it; keep it private (or
+recompute: delete the folder) when its numbers matter.  Files that are not
+readable chunks of the sweep are moved to ``quarantine/``, never deleted,
+so a planted file stays available as evidence.
 - **Failures are reported, not lost.**  A point that raises is retried
   once (``retries``), with the same random draws; if it fails again the
   sweep goes on, stores what succeeded, and then raises :class:`SweepError`
@@ -53,9 +72,9 @@ from __future__ import annotations
 
 import hashlib
 import itertools
+import json
 import math
 import os
-import pickle
 import sys
 import time
 import traceback
@@ -67,7 +86,7 @@ import pandas as pd
 from tqdm.std import tqdm
 
 from . import cluster
-from .cache import CacheWarning, key_string, write_atomic
+from .cache import CacheWarning, clean_stale_temporaries, from_storable, key_string, to_storable, write_atomic
 
 #: A sweep whose serial run time, estimated from its first point, exceeds
 #: this many seconds runs on the local cluster (``"auto"``; starting one
@@ -171,38 +190,98 @@ def run_points(func, params: list, indices: list, seeds: list | None, retries: i
 
 
 class ChunkStore:
-    """Finished chunks of one sweep, one pickle file each, in ``folder/<fingerprint>/``."""
+    """Finished chunks of one sweep in ``folder/<fingerprint>/``: one ``chunk-<lo>-<hi>.npz`` each.
+
+    A chunk file holds its results as JSON plus arrays (:func:`bvi_lib.cache.to_storable`) and
+    is read with ``numpy.load(allow_pickle=False)``: loading a store never runs code, whoever
+    wrote into it (module docstring, "Trust model").  A file that is not a readable chunk of this
+    sweep (truncated, foreign, a planted pickle) is never executed and never deleted: it is moved
+    to ``quarantine/`` with a :class:`~bvi_lib.cache.CacheWarning` naming both paths.  Results
+    that have no such form (an object of another package) are not stored: one warning, and the
+    sweep goes on (not resumable); so is a failed write (a full disk), the warning naming the path.
+    """
+
+    FORMAT = 1
 
     def __init__(self, folder, fingerprint: str):
         self.dir = Path(folder) / fingerprint[:24]
         self.fingerprint = fingerprint
+        self.stored = 0                   # points stored or found
+        self.off = None                   # why this store stopped storing (warned once)
+
+    def quarantine(self, f: Path, why: str) -> None:
+        """Move `f` to ``quarantine/`` (never read again, kept for inspection) and warn."""
+        dest = self.dir / "quarantine" / f.name
+        try:
+            dest.parent.mkdir(exist_ok=True)
+            k = 1
+            while dest.exists():
+                dest, k = dest.with_name(f"{f.name}.{k}"), k + 1
+            os.replace(f, dest)
+            where = f"moved to {dest}"
+        except OSError as exc:
+            where = f"left in place (could not move it: {exc.strerror or exc})"
+        warnings.warn(f"sweep store: {f} is not a readable chunk of this sweep ({why}); nothing in it was "
+                      f"executed (the store reads no pickle); {where}; its points are recomputed -- inspect "
+                      f"it, then delete it", CacheWarning, stacklevel=4)
+
+    def read(self, f: Path) -> dict:
+        """{index: result} of one chunk file (ValueError/OSError/... if it is not one of this sweep)."""
+        with np.load(f, allow_pickle=False) as z:
+            meta = json.loads(str(z["__meta__"][()]))
+            if meta.get("format") != self.FORMAT or meta.get("fingerprint") != self.fingerprint:
+                raise ValueError("written for another sweep or by another version")
+            indices, trees = meta["indices"], meta["results"]
+            if len(indices) != len(trees) or not all(isinstance(i, int) for i in indices):
+                raise ValueError("inconsistent index list")
+            return {i: from_storable(t, z) for i, t in zip(indices, trees)}
 
     def load(self) -> dict:
-        """{index: result} of every readable chunk file; unreadable ones are discarded."""
+        """{index: result} of every readable chunk file; anything else is quarantined (class docstring)."""
         done = {}
         if not self.dir.is_dir():
             return done
-        for f in sorted(self.dir.glob("chunk-*.pkl")):
+        clean_stale_temporaries(self.dir)
+        for f in sorted(self.dir.iterdir()):
+            if f.name == "quarantine" or (f.name.startswith(".") and f.name.endswith(".tmp")):
+                continue
+            if not (f.is_file() and f.name.startswith("chunk-") and f.suffix == ".npz"):
+                self.quarantine(f, "not a chunk-*.npz file")
+                continue
             try:
-                with open(f, "rb") as fh:
-                    data = pickle.load(fh)
-                if data["fingerprint"] != self.fingerprint:
-                    raise ValueError("written for another sweep")
-                done.update(data["results"])
-            except Exception as exc:                     # noqa: BLE001 - truncated, empty, foreign, ...
-                warnings.warn(f"sweep chunk {f} is unreadable ({type(exc).__name__}: {exc}); "
-                              "discarded, its points are recomputed", CacheWarning, stacklevel=3)
-                f.unlink(missing_ok=True)
+                done.update(self.read(f))
+            except Exception as exc:                     # noqa: BLE001 - truncated, foreign, planted, ...
+                self.quarantine(f, f"{type(exc).__name__}: {exc}")
+        self.stored = len(done)
         return done
+
+    def stop(self, why: str) -> None:
+        if self.off is None:
+            self.off = why
+            warnings.warn(f"sweep store: {why}; {self.stored} points are stored in {self.dir}; the sweep goes on "
+                          "without storing (a rerun recomputes the others)", CacheWarning, stacklevel=4)
 
     def save(self, results: dict) -> None:
         """Store one chunk's results atomically (temporary file, fsync, ``os.replace``)."""
-        if not results:
+        if not results or self.off is not None:
             return
-        lo, hi = min(results), max(results)
-        data = {"fingerprint": self.fingerprint, "results": results}
-        write_atomic(self.dir / f"chunk-{lo:07d}-{hi:07d}.pkl",
-                     lambda fh: pickle.dump(data, fh, protocol=pickle.HIGHEST_PROTOCOL))
+        order = sorted(results)
+        arrays = {}
+        try:
+            trees = [to_storable(results[i], arrays) for i in order]
+        except TypeError as exc:
+            self.stop(f"results not stored ({exc})")
+            return
+        meta = json.dumps({"format": self.FORMAT, "fingerprint": self.fingerprint, "indices": order,
+                           "results": trees})
+        try:
+            write_atomic(self.dir / f"chunk-{order[0]:07d}-{order[-1]:07d}.npz",
+                         lambda fh: np.savez(fh, __meta__=np.array(meta), **arrays),
+                         kept="no partial chunk is left")
+        except OSError as exc:
+            self.stop(str(exc))
+            return
+        self.stored += len(order)
 
 
 def _check(func, grid, progress, retries, chunk, timeout):
@@ -247,8 +326,9 @@ def sweep(func, grid: dict, progress: bool | None = None, desc: str = "", *, see
     ----------
     func : callable
         Called with one keyword per grid entry (plus ``seed_sequence`` when
-        `seed` is given); returns anything picklable.  Must be deterministic
-        given its arguments.
+        `seed` is given); returns anything picklable (with `store`, what
+        :func:`bvi_lib.cache.to_storable` stores, or it is not stored).  Must be
+        deterministic given its arguments.
     grid : dict {name: sequence}
         Values of each parameter; the product is taken in insertion order.
     progress : bool, optional

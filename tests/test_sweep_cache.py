@@ -1,5 +1,7 @@
 """Sweep helper and disk cache (bvi_lib.cache): reuse, invalidation by parameters and by
-code, exact keys, atomic writes and healing from unreadable files."""
+code, exact keys, atomic writes and healing from unreadable files; the sweep store's pickle-free
+encoding, quarantine of planted files, full-disk and stale-temporary handling."""
+import os
 import subprocess
 import sys
 import textwrap
@@ -152,3 +154,156 @@ def test_keys_are_exact_for_arrays_and_refuse_inexact_objects(tmp_path):
         bvi.cached(p, ["n", 3], compute)
     with pytest.raises(TypeError, match="numeric or string"):
         bvi.cached(p, {"n": 9}, lambda: {"x": np.array([object()])})
+
+
+# --- issue 21, item 2: a store that never executes what it loads --------------------------------------------
+
+STORABLE = [None, True, 7, 2**80, -0.0, float("nan"), float("-inf"), 1 / 3, 1 + 2j, "Zhong", b"\x00\xff",
+            np.float64(0.1), np.float32(1.5), np.int64(-4), np.bool_(True), np.arange(6.0).reshape(2, 3),
+            np.array(["a", "bc"]), np.zeros(0), np.array([1 + 1j]),
+            (1.5, np.arange(3)), [2.0, {"k": np.ones((2, 2))}], {(1, 2): "tuple key", 3: None}]
+
+
+def same(a, b):
+    """Exact equality with types (bitwise for floats and arrays, nan == nan)."""
+    assert type(a) is type(b), (a, b)
+    if isinstance(a, np.ndarray):
+        assert a.dtype == b.dtype and a.shape == b.shape and a.tobytes() == b.tobytes()
+    elif isinstance(a, (tuple, list)):
+        assert len(a) == len(b)
+        for x, y in zip(a, b):
+            same(x, y)
+    elif isinstance(a, dict):
+        assert list(a) == list(b)
+        for k in a:
+            same(a[k], b[k])
+    elif isinstance(a, (float, complex, np.generic)):
+        assert np.asarray(a).tobytes() == np.asarray(b).tobytes()
+    else:
+        assert a == b
+
+
+@pytest.mark.parametrize("value", STORABLE, ids=lambda v: type(v).__name__)
+def test_storable_values_round_trip_exactly(tmp_path, value):
+    """to_storable/from_storable through an npz written and read with allow_pickle=False: the value
+    comes back with its type and every bit (independent check: the original object)."""
+    import json
+    arrays = {}
+    tree = cache.to_storable(value, arrays)
+    np.savez(tmp_path / "v.npz", __meta__=np.array(json.dumps(tree)), **arrays)
+    with np.load(tmp_path / "v.npz", allow_pickle=False) as z:
+        same(cache.from_storable(json.loads(str(z["__meta__"][()])), z), value)
+
+
+def test_a_bvi_lib_dataclass_round_trips_and_foreign_classes_are_refused():
+    from types import SimpleNamespace
+    from bvi_lib.thesis.studies import chapter3_crossing
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        res = chapter3_crossing("Left", 30.0, None, dt=1e-3, x_if=[9.0])
+    arrays = {}
+    back = cache.from_storable(cache.to_storable(res, arrays), arrays)
+    assert type(back) is type(res)
+    for name in ("IF_A", "IF_B", "IF_x", "x_if", "a_max"):
+        same(getattr(back, name), getattr(res, name))
+    with pytest.raises(TypeError, match="types.SimpleNamespace cannot be stored without pickle"):
+        cache.to_storable({"x": SimpleNamespace(a=1)}, {})
+    with pytest.raises(TypeError, match="dtype object"):
+        cache.to_storable(np.array([None, 1]), {})
+    with pytest.raises(ValueError, match="not a bvi_lib dataclass"):
+        cache.from_storable({"t": "dataclass", "cls": ["os", "system"], "v": {}}, {})
+    with pytest.raises(ValueError, match="not a bvi_lib dataclass"):
+        cache.from_storable({"t": "dataclass", "cls": ["bvi_lib.cache", "write_atomic"], "v": {}}, {})
+
+
+def crafted_pickle(marker) -> bytes:
+    """A pickle whose loading runs ``os.system('touch <marker>')`` (the attack of issue 21 item 2)."""
+    import pickle
+
+    class Boom:
+        def __reduce__(self):
+            return (os.system, (f"touch '{marker}'",))
+
+    return pickle.dumps({"fingerprint": "x", "results": {0: Boom()}})
+
+
+def test_planted_pickle_never_runs_and_is_kept(tmp_path):
+    """Issue 21 item 2: a crafted pickle whose unpickling runs os.system('touch <marker>'), planted in
+    a store folder as a chunk (both the old .pkl name and a .npz name), is never executed when the
+    sweep resumes (the marker does not appear; independent check: unpickling the same bytes directly
+    does create it), and it is moved to quarantine/ with a warning, not deleted."""
+    import pickle
+    store = tmp_path / "store"
+    f = lambda i: float(i) ** 2                                          # noqa: E731
+    first = bvi.sweep(f, {"i": range(4)}, store=store, chunk_size=2, serial=True, key={"t": 1})
+    folder = next(store.iterdir())
+    marker = tmp_path / "pwned"
+    payload = crafted_pickle(marker)
+    for name in ("chunk-0000000-0000001.pkl", "chunk-0000002-0000003.npz"):
+        (folder / name).write_bytes(payload)
+    with pytest.warns(cache.CacheWarning, match="nothing in it was executed") as rec:
+        again = bvi.sweep(f, {"i": range(4)}, store=store, chunk_size=2, serial=True, key={"t": 1})
+    assert not marker.exists()
+    assert [r["result"] for r in again] == [r["result"] for r in first]
+    assert len(rec) == 2
+    kept = sorted(p.name for p in (folder / "quarantine").iterdir())
+    assert kept == ["chunk-0000000-0000001.pkl", "chunk-0000002-0000003.npz"]
+    assert all((folder / "quarantine" / k).read_bytes() == payload for k in kept)
+    pickle.loads(payload)                                                # the independent check: it does run
+    assert marker.exists()
+
+
+def test_unstorable_results_warn_once_and_the_sweep_still_returns(tmp_path):
+    from types import SimpleNamespace
+    with pytest.warns(cache.CacheWarning, match="results not stored.*SimpleNamespace") as rec:
+        rows = bvi.sweep(lambda i: SimpleNamespace(v=i), {"i": range(6)}, store=tmp_path / "s", chunk_size=2,
+                         serial=True)
+    assert len(rec) == 1 and [r["result"].v for r in rows] == list(range(6))
+    assert not list((tmp_path / "s").rglob("chunk-*"))
+
+
+def test_full_disk_names_the_path_warns_and_keeps_stored_chunks(tmp_path, monkeypatch):
+    """A write that fails with ENOSPC after two chunks: one warning naming the chunk path and the points
+    stored; the sweep returns every result; a rerun finds the two stored chunks."""
+    import errno
+    real, calls = np.savez, []
+
+    def savez(fh, **kw):
+        calls.append(1)
+        if len(calls) > 2:
+            raise OSError(errno.ENOSPC, "No space left on device")
+        return real(fh, **kw)
+
+    monkeypatch.setattr(np, "savez", savez)
+    with pytest.warns(cache.CacheWarning, match=r"could not write .*chunk-0000004-0000005\.npz: No space left on "
+                                                r"device.*4 points are stored in") as rec:
+        rows = bvi.sweep(lambda i: i + 0.5, {"i": range(8)}, store=tmp_path / "s", chunk_size=2, serial=True)
+    assert len(rec) == 1 and [r["result"] for r in rows] == [i + 0.5 for i in range(8)]
+    monkeypatch.setattr(np, "savez", real)
+    assert len(list((tmp_path / "s").rglob("chunk-*.npz"))) == 2
+    assert not list((tmp_path / "s").rglob(".*.tmp"))
+
+
+def test_cached_full_disk_warns_with_the_path_and_returns(tmp_path, monkeypatch):
+    import errno
+
+    def full(*a, **k):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(np, "savez", full)
+    with pytest.warns(cache.CacheWarning, match=r"could not write .*c\.npz: No space left on device; the result is "
+                                                r"returned but not stored"):
+        out = bvi.cached(tmp_path / "c.npz", {"n": 1}, lambda: {"x": np.arange(3)})
+    assert np.array_equal(out["x"], np.arange(3)) and not list(tmp_path.iterdir())
+
+
+def test_stale_temporaries_are_cleaned_young_ones_kept(tmp_path):
+    import os
+    import time
+    old, young = tmp_path / ".c.npz.abc.tmp", tmp_path / ".c.npz.def.tmp"
+    old.write_bytes(b"x")
+    young.write_bytes(b"y")
+    t = time.time() - 2 * cache.STALE_SECONDS
+    os.utime(old, (t, t))
+    bvi.cached(tmp_path / "c.npz", {"n": 1}, lambda: {"x": np.arange(3)})
+    assert not old.exists() and young.exists()

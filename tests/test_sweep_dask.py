@@ -132,15 +132,17 @@ def test_resume_in_parallel_recomputes_nothing(tmp_path, client):
     assert len(calls.read_text().split()) == 20
 
 
-def test_corrupt_chunk_is_discarded_and_recomputed(tmp_path):
+def test_corrupt_chunk_is_quarantined_and_recomputed(tmp_path):
     store = tmp_path / "s"
     rows = bvi.sweep(lambda i: i * 2, {"i": range(4)}, store=store, chunk_size=2, serial=True)
-    files = sorted(store.rglob("chunk-*.pkl"))
+    files = sorted(store.rglob("chunk-*.npz"))
     assert len(files) == 2
-    files[0].write_bytes(b"not a pickle")
-    with pytest.warns(cache.CacheWarning, match="unreadable"):
+    files[0].write_bytes(b"not a zip")
+    with pytest.warns(cache.CacheWarning, match="not a readable chunk.*moved to .*quarantine"):
         again = bvi.sweep(lambda i: i * 2, {"i": range(4)}, store=store, chunk_size=2, serial=True)
     assert [r["result"] for r in again] == [r["result"] for r in rows]
+    assert (files[0].parent / "quarantine" / files[0].name).read_bytes() == b"not a zip"     # kept as evidence
+    assert files[0].exists()                                                                 # recomputed, stored
 
 
 def flaky_log(path):
