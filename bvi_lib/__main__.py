@@ -24,8 +24,13 @@ def main(argv=None) -> int:
     if args.command == "reproduce":
         from .reproduce import reproduce
 
-        return reproduce(out_dir=args.output, only=args.only, timeout=args.cell_timeout, in_place=args.in_place,
-                         n_jobs=args.jobs)
+        try:
+            return reproduce(out_dir=args.output, only=args.only, timeout=args.cell_timeout, in_place=args.in_place,
+                             n_jobs=args.jobs)
+        except OSError as exc:                    # a read-only or full output folder: one line, as argparse's
+            where = f" {exc.filename}" if getattr(exc, "filename", None) else ""
+            rep.exit(1, f"{rep.prog}: error: cannot write{where}: {exc.strerror or exc}; choose a writable "
+                        f"folder with --output (default: output/)\n")
     from .bench import main as bench
 
     return bench()

@@ -375,6 +375,16 @@ def _close(client, cluster=None) -> None:
             pass
 
 
+def forget(client) -> None:
+    """Close `client` (and its local cluster) and drop it from this process's clients, so that the
+    next sweep connects or starts afresh (after its scheduler was lost)."""
+    with _lock:
+        for name, c in list(_clients.items()):
+            if c is client:
+                del _clients[name]
+    _close(client)
+
+
 def shutdown() -> None:
     """Close every client (and the local cluster) this process started."""
     with _lock:

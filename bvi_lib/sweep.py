@@ -435,16 +435,25 @@ def _execute(func, params, seeds, todo, done, failures, chunks, bar, client, chu
         for s in range(0, len(todo), size):
             finish(*run_points(func, *pick(todo[s:s + size]), retries))
         return
-    _execute_dask(dask, func, pick, todo, finish, chunk, retries, timeout, desc)
+    total = len(params)
+
+    def kept():
+        where = f"stored in {chunks.dir}" if chunks is not None and chunks.off is None else \
+            "kept in memory only (lost when this call raises; pass store= to keep them)"
+        return f"{len(done)} of {total} points were done, {where}"
+
+    _execute_dask(dask, func, pick, todo, finish, chunk, retries, timeout, desc, kept)
 
 
-def _execute_dask(dask, func, pick, todo, finish, chunk, retries, timeout, desc):
+def _execute_dask(dask, func, pick, todo, finish, chunk, retries, timeout, desc, kept):
     """Submit the chunks of `todo` and collect them as they finish.
 
     A worker that dies can take with it results not yet fetched and its copy of the
     scattered function; Dask then cancels the futures that needed them.  Those chunks are
     submitted once more (the function scattered again); a chunk cancelled twice, or one
-    whose task raised, is reported through `finish` as failed, with its points.
+    whose task raised, is reported through `finish` as failed, with its points.  Losing the
+    scheduler (killed, unreachable) raises ``ConnectionError`` saying what `kept` reports (the points
+    done and where they are), and which settings bound the waits.
     """
     from concurrent.futures import CancelledError
 
@@ -468,6 +477,8 @@ def _execute_dask(dask, func, pick, todo, finish, chunk, retries, timeout, desc)
             try:
                 finished, pending = wait(pending, timeout=timeout, return_when="FIRST_COMPLETED")
             except CancelledError:
+                if dask.status != "running":
+                    raise
                 finished = {f for f in pending if f.status != "pending"}
                 pending = pending - finished
             for fut in finished:
@@ -481,13 +492,28 @@ def _execute_dask(dask, func, pick, todo, finish, chunk, retries, timeout, desc)
                 try:
                     outcome = fut.result()
                 except Exception as exc:               # noqa: BLE001 - KilledWorker, cancelled twice, unpicklable...
+                    if dask.status != "running":
+                        raise                          # the scheduler is gone, not this chunk's fault
                     outcome = ({}, {i: f"{type(exc).__name__}: {exc} (the task of this chunk failed)" for i in idx})
                 finish(*outcome)                       # a store error here is raised, not mislabelled
-    except TimeoutError:
-        left = sum(len(futures[f]) for f in pending)
-        raise TimeoutError(f"sweep {desc or ''}: no chunk finished within {timeout:g} s "
-                           f"({left} points left); raise timeout= or "
-                           f"{TIMEOUT_ENV}, or check the workers (dashboard {dask.dashboard_link})") from None
+    except Exception as exc:                           # noqa: BLE001 - sorted out below
+        lost = dask.status != "running" or (isinstance(exc, OSError) and not isinstance(exc, TimeoutError))
+        if lost:
+            address = dask.scheduler.address if dask.scheduler else ""
+            first = (str(exc).strip().splitlines() or [""])[0][:120]
+            cluster.forget(dask)
+            raise ConnectionError(
+                f"sweep {desc or ''}: lost the Dask scheduler {address} "
+                f"({type(exc).__name__}: {first}); {kept()}; rerun to compute the others (with store= only those) "
+                f"once the cluster is back, or set {cluster.SCHEDULER_ENV}=serial.  Waits: "
+                f"{cluster.TIMEOUT_ENV}={cluster.connect_timeout():g} s to reconnect, "
+                f"{TIMEOUT_ENV}={timeout:g} s for the next chunk") from None
+        if isinstance(exc, TimeoutError):
+            left = sum(len(futures[f]) for f in pending)
+            raise TimeoutError(f"sweep {desc or ''}: no chunk finished within {timeout:g} s "
+                               f"({left} points left; {kept()}); raise timeout= or "
+                               f"{TIMEOUT_ENV}, or check the workers (dashboard {dask.dashboard_link})") from None
+        raise
     finally:
         for fut in pending:
             fut.cancel()

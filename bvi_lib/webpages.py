@@ -3,31 +3,25 @@
 ``python3 -m bvi_lib reproduce`` calls :func:`write_site` after running the
 notebooks, so a student can read every chapter -- text, equations, tables,
 figures -- in a browser without installing anything.  Pages are converted
-by nbconvert (JupyterLab's look), written atomically (temporary file, then
-rename) and the index links the chapters and the report, with the report's
+by nbconvert (JupyterLab's look), written atomically (:func:`bvi_lib.cache.write_atomic`:
+a failed write names the page; temporaries of a killed run are removed) and the index links the chapters and the report, with the report's
 count of thesis numbers within tolerance per source table.
 """
 from __future__ import annotations
 
 import html
-import os
-import tempfile
 from collections import Counter
 from pathlib import Path
 
 import nbformat
 from nbconvert import HTMLExporter
 
+from .cache import clean_stale_temporaries, write_atomic
+
 
 def _atomic_write(path: Path, text: str) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    write_atomic(path, lambda fh: fh.write(text.encode("utf-8")),
+                 kept="the previous page, if any, is unchanged; free space or choose another --output")
 
 
 def _title(nb) -> str:
@@ -62,6 +56,7 @@ def write_site(notebooks, out_dir, items=(), failed=(), listed=()) -> Path:
     out = Path(out_dir)
     site = out / "html"
     site.mkdir(parents=True, exist_ok=True)
+    clean_stale_temporaries(site)                 # pages of a killed run's writer
     exporter = HTMLExporter(template_name="lab")
     run_now = {}
     for nb_path in map(Path, notebooks):

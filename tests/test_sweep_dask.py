@@ -172,7 +172,7 @@ def test_failing_point_retried_once_and_reported(tmp_path, client, parallel):
 
 
 def test_timeout_says_what_is_left(client):
-    with pytest.raises(TimeoutError, match=r"no chunk finished within 0.5 s \(2 points left\)"):
+    with pytest.raises(TimeoutError, match=r"no chunk finished within 0.5 s \(2 points left; 0 of 2 points were done"):
         bvi.sweep(lambda i: time.sleep(30), {"i": [0, 1]}, client=client, chunk_size=1, timeout=0.5)
 
 
@@ -207,25 +207,44 @@ ENV_SCRIPT = textwrap.dedent("""
 """)
 
 
+def start_scheduler_and_worker(tmp_path, procs):
+    """`dask scheduler` and one `dask worker` on 127.0.0.1 (appended to `procs`); returns the address."""
+    import json
+    sched_file = tmp_path / "scheduler.json"
+    dask_cli = [sys.executable, "-m", "distributed.cli.dask_scheduler"]
+    procs.append(subprocess.Popen(dask_cli + ["--host", "127.0.0.1", "--port", "0", "--no-dashboard",
+                                              "--scheduler-file", str(sched_file)],
+                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+    t0 = time.time()
+    while not sched_file.exists() and time.time() - t0 < 120:
+        time.sleep(0.2)
+    assert sched_file.exists(), "the scheduler did not start within 120 s"
+    time.sleep(0.5)
+    address = json.loads(sched_file.read_text())["address"]
+    procs.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", address,
+                                   "--nthreads", "1", "--nworkers", "1", "--no-dashboard", "--host", "127.0.0.1"],
+                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+    return address
+
+
+def stop(procs):
+    for p in procs:
+        if p.poll() is None:
+            p.terminate()
+    for p in procs:
+        try:
+            p.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            p.wait(timeout=30)
+
+
 def test_env_variable_points_sweeps_at_a_separate_scheduler(tmp_path):
     """dask scheduler + dask worker started here on 127.0.0.1; BVI_DASK_SCHEDULER=tcp://... makes an
     unchanged sweep call run there."""
-    sched_file = tmp_path / "scheduler.json"
-    dask_cli = [sys.executable, "-m", "distributed.cli.dask_scheduler"]
     procs = []
     try:
-        procs.append(subprocess.Popen(dask_cli + ["--host", "127.0.0.1", "--port", "0", "--no-dashboard",
-                                                  "--scheduler-file", str(sched_file)],
-                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
-        t0 = time.time()
-        while not sched_file.exists() and time.time() - t0 < 60:
-            time.sleep(0.2)
-        assert sched_file.exists(), "the scheduler did not start within 60 s"
-        import json
-        address = json.loads(sched_file.read_text())["address"]
-        procs.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", address,
-                                       "--nthreads", "1", "--nworkers", "1", "--no-dashboard", "--host", "127.0.0.1"],
-                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        address = start_scheduler_and_worker(tmp_path, procs)
         script = tmp_path / "run.py"
         script.write_text(ENV_SCRIPT)
         out = subprocess.run([sys.executable, str(script)], env=dict(os.environ, BVI_DASK_SCHEDULER=address,
@@ -235,13 +254,49 @@ def test_env_variable_points_sweeps_at_a_separate_scheduler(tmp_path):
         workers = eval(out.stdout.strip().splitlines()[-1])
         assert len(workers) == 1 and workers[0].startswith("tcp://127.0.0.1:")
     finally:
-        for p in procs:
-            p.terminate()
-        for p in procs:
-            try:
-                p.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                p.kill()
+        stop(procs)
+
+
+LOSE_SCRIPT = textwrap.dedent("""
+    import sys, time
+    import bvi_lib as bvi
+    def f(i):
+        time.sleep(0.3)
+        return float(i)
+    bvi.sweep(f, {"i": range(40)}, store=sys.argv[1], chunk_size=2)
+""")
+
+
+@pytest.mark.slow
+def test_scheduler_killed_mid_sweep_says_what_was_kept(tmp_path):
+    """Issue 21 item 4: the scheduler is killed (SIGKILL) once some chunks are stored; the sweep ends
+    with one ConnectionError line naming BVI_DASK_TIMEOUT, BVI_SWEEP_TIMEOUT, the points done and the
+    store folder (independent check: the chunk files on disk), not a raw 'OSError: Timed out'."""
+    procs = []
+    try:
+        address = start_scheduler_and_worker(tmp_path, procs)
+        script, store = tmp_path / "run.py", tmp_path / "store"
+        script.write_text(LOSE_SCRIPT)
+        run = subprocess.Popen([sys.executable, str(script), str(store)], stderr=subprocess.PIPE, text=True,
+                               env=dict(os.environ, BVI_DASK_SCHEDULER=address, BVI_QUIET="1",
+                                        BVI_DASK_TIMEOUT="90"))
+        t0 = time.time()
+        while len(list(store.rglob("chunk-*.npz"))) < 2 and time.time() - t0 < 240 and run.poll() is None:
+            time.sleep(0.1)
+        procs[0].kill()
+        _, err = run.communicate(timeout=240)
+        assert run.returncode != 0
+        lines = [ln for ln in err.splitlines() if ln.startswith("ConnectionError: ")]
+        assert len(lines) == 1, err[-3000:]
+        last = lines[0]
+        assert last.startswith("ConnectionError: sweep : lost the Dask scheduler tcp://127.0.0.1:")
+        assert len(last) < 700
+        for text in ("BVI_DASK_TIMEOUT=90 s", "BVI_SWEEP_TIMEOUT=1800 s", "points were done, stored in", str(store)):
+            assert text in last
+        n_done = int(last.split(" of 40 points were done")[0].rsplit(";", 1)[1].split()[-1])
+        assert n_done == 2 * len(list(store.rglob("chunk-*.npz"))) and 4 <= n_done < 40
+    finally:
+        stop(procs)
 
 
 def test_unreachable_scheduler_is_a_clear_error(tmp_path):
