@@ -154,7 +154,7 @@ def warm_worker() -> bool:
     return True
 
 
-def _warm(client) -> None:
+def warm_all(client) -> None:
     """Run :func:`warm_worker` once on every worker, waiting at most :func:`connect_timeout`.
 
     Raises
@@ -196,7 +196,7 @@ def connect(address: str):
                                f"within {connect_timeout():g} s: {exc}; start one with "
                                f"'dask scheduler' and 'dask worker {address}', or unset {SCHEDULER_ENV}") from exc
         try:
-            _warm(client)
+            warm_all(client)
         except BaseException:
             _close(client)
             raise
@@ -293,7 +293,7 @@ def start_local_cluster(n: int):
     try:
         client = Client(cluster, timeout=t)
         client.wait_for_workers(n, timeout=t)
-        _warm(client)
+        warm_all(client)
     except BaseException:
         _close(client, cluster)
         raise

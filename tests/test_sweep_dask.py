@@ -413,3 +413,35 @@ def test_plain_script_without_main_guard(tmp_path, guarded_result, scheduler):
     np.testing.assert_allclose(got["posterior"], guarded_result["posterior"], rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(got["density"], guarded_result["density"], rtol=1e-12, atol=1e-300)
     assert 0.0 < got["posterior"][0] < 140.0
+
+
+def test_slow_workers_give_the_warm_up_message(client, monkeypatch):
+    """Issue 21 item 4: distributed.wait(timeout=) raises TimeoutError; the message that names the
+    workers left and BVI_DASK_TIMEOUT is the one raised (it used to be an empty 'TimeoutError: ')."""
+    from bvi_lib import cluster
+    monkeypatch.setenv("BVI_DASK_TIMEOUT", "1")
+    monkeypatch.setattr(cluster, "warm_worker", lambda: time.sleep(4) or True)
+    with pytest.raises(TimeoutError, match=r"^2 of 2 Dask workers did not load bvi_lib within 1 s \(BVI_DASK_TIMEOUT\)"):
+        cluster.warm_all(client)
+
+
+@pytest.mark.parametrize("value", ["garbage", "tcp://", "8786", "local host:1"])
+def test_bad_scheduler_setting_names_the_variable(monkeypatch, value):
+    monkeypatch.setenv("BVI_DASK_SCHEDULER", value)
+    with pytest.raises(ValueError, match=f"BVI_DASK_SCHEDULER must be .*got {value!r}"):
+        bvi.sweep(lambda x: x, {"x": [1, 2]})
+
+
+@pytest.mark.parametrize("value, quiet", [("", False), ("0", False), ("false", False), ("No", False),
+                                          ("off", False), ("1", True), ("true", True), ("YES", True)])
+def test_quiet_setting(monkeypatch, value, quiet):
+    from bvi_lib import cluster
+    monkeypatch.setenv("BVI_QUIET", value)
+    assert cluster.quiet() is quiet
+
+
+def test_bad_quiet_setting_names_the_variable(monkeypatch):
+    from bvi_lib import cluster
+    monkeypatch.setenv("BVI_QUIET", "maybe")
+    with pytest.raises(ValueError, match="BVI_QUIET must be .*got 'maybe'"):
+        cluster.quiet()
