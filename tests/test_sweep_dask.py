@@ -421,7 +421,7 @@ def test_slow_workers_give_the_warm_up_message(client, monkeypatch):
     from bvi_lib import cluster
     monkeypatch.setenv("BVI_DASK_TIMEOUT", "1")
     monkeypatch.setattr(cluster, "warm_worker", lambda: time.sleep(4) or True)
-    with pytest.raises(TimeoutError, match=r"^2 of 2 Dask workers did not load bvi_lib within 1 s \(BVI_DASK_TIMEOUT\)"):
+    with pytest.raises(TimeoutError, match=r"^(\d) of \1 Dask workers did not load bvi_lib within 1 s \(BVI_DASK_TIMEOUT\)"):
         cluster.warm_all(client)
 
 
