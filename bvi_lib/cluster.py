@@ -30,8 +30,11 @@ defined in the script reach the workers by value (cloudpickle); the
 workers get this process's ``sys.path`` (``PYTHONPATH``) so that modules
 next to the script import there too.  Each worker watches this process
 and exits when it is gone, so a killed run leaves no workers behind.
-On Windows, where ``SubprocessWorker`` does not exist, the
-``LocalCluster`` is used (and scripts need the guard).
+On Windows, where ``SubprocessWorker`` does not run, the
+``LocalCluster`` is used (and scripts need the guard).  ``SubprocessWorker``
+is marked experimental in distributed 2026.11.0 (pinned in
+``environment.txt``); ``tests/test_sweep_dask.py`` runs unguarded scripts
+against it, so an upgrade that breaks it fails there.
 
 Every wait is bounded: connecting or starting a cluster fails after
 ``BVI_DASK_TIMEOUT`` s (default 60) with a message naming the address.
