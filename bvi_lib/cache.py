@@ -240,7 +240,11 @@ def _hex(x: float) -> str:
 
 
 def to_storable(value, arrays: dict):
-    """A JSON tree for `value`, its arrays added to `arrays` (``{"a<k>": ndarray}``); no pickle.
+    """A JSON tree for `value`, its arrays added to `arrays`; no pickle.
+
+    `arrays` collects the arrays by dtype and shape (``{"a<k>": [ndarray, ...]}``), so that
+    :func:`packed` stores each group as one stacked array: a chunk of 25 feature vectors is one
+    member of the ``.npz``, not 25 (each member costs a zip entry to write and to read).
 
     Exact for: None, bool, int, float (hexadecimal, so every bit and nan/inf survive), complex,
     str, bytes, numpy scalars and arrays of any non-object dtype, tuple, list, dict (keys of these
@@ -256,9 +260,10 @@ def to_storable(value, arrays: dict):
         a = np.asarray(value)
         if a.dtype.hasobject:
             raise TypeError(f"an array of dtype {a.dtype} (Python objects) cannot be stored without pickle")
-        name = f"a{len(arrays)}"
-        arrays[name] = a
-        return {"t": "array" if isinstance(value, np.ndarray) else "scalar", "v": name}
+        group = (a.dtype.str, a.shape)
+        name = next((k for k, v in arrays.items() if (v[0].dtype.str, v[0].shape) == group), f"a{len(arrays)}")
+        arrays.setdefault(name, []).append(a)
+        return {"t": "array" if isinstance(value, np.ndarray) else "scalar", "v": [name, len(arrays[name]) - 1]}
     if value is None or isinstance(value, (bool, str)):
         return {"t": "atom", "v": str(value) if isinstance(value, str) else value}
     if isinstance(value, int):
@@ -281,6 +286,12 @@ def to_storable(value, arrays: dict):
                     "numbers, strings, arrays, tuples, lists, dicts and bvi_lib dataclasses)")
 
 
+def packed(arrays: dict) -> dict:
+    """The groups :func:`to_storable` collected, each stacked into one array (``{"a<k>": ndarray}``,
+    first axis: the group's arrays in order), ready for ``numpy.savez``."""
+    return {name: np.stack(group) for name, group in arrays.items()}
+
+
 def _dataclass(module: str, qualname: str):
     if not (module == "bvi_lib" or module.startswith("bvi_lib.")) or not all(
             part.isidentifier() for part in module.split(".") + qualname.split(".")):
@@ -294,7 +305,8 @@ def _dataclass(module: str, qualname: str):
 
 
 def from_storable(tree, arrays):
-    """The value :func:`to_storable` stored (`arrays`: the loaded npz, read without pickle).
+    """The value :func:`to_storable` stored (`arrays`: :func:`packed` of its arrays, e.g. the loaded
+    npz, read without pickle).
 
     A ``bvi_lib`` dataclass is rebuilt field by field (``object.__new__`` and its fields set), so
     no constructor runs; only classes of the ``bvi_lib`` package are looked up.
@@ -320,7 +332,8 @@ def from_storable(tree, arrays):
     if t == "bytes":
         return bytes.fromhex(v)
     if t in ("array", "scalar"):
-        a = np.asarray(arrays[v])
+        name, i = v
+        a = np.array(arrays[name][int(i)])
         return a if t == "array" else a[()]
     if t in ("tuple", "list"):
         items = [from_storable(x, arrays) for x in v]

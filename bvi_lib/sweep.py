@@ -86,7 +86,8 @@ import pandas as pd
 from tqdm.std import tqdm
 
 from . import cluster
-from .cache import CacheWarning, clean_stale_temporaries, from_storable, key_string, to_storable, write_atomic
+from .cache import (CacheWarning, clean_stale_temporaries, from_storable, key_string, packed, to_storable,
+                    write_atomic)
 
 #: A sweep whose serial run time, estimated from its first point, exceeds
 #: this many seconds runs on the local cluster (``"auto"``; starting one
@@ -234,7 +235,8 @@ class ChunkStore:
             indices, trees = meta["indices"], meta["results"]
             if len(indices) != len(trees) or not all(isinstance(i, int) for i in indices):
                 raise ValueError("inconsistent index list")
-            return {i: from_storable(t, z) for i, t in zip(indices, trees)}
+            arrays = {k: z[k] for k in z.files if k != "__meta__"}     # each group read once
+        return {i: from_storable(t, arrays) for i, t in zip(indices, trees)}
 
     def load(self) -> dict:
         """{index: result} of every readable chunk file; anything else is quarantined (class docstring)."""
@@ -276,7 +278,7 @@ class ChunkStore:
                            "results": trees})
         try:
             write_atomic(self.dir / f"chunk-{order[0]:07d}-{order[-1]:07d}.npz",
-                         lambda fh: np.savez(fh, __meta__=np.array(meta), **arrays),
+                         lambda fh: np.savez(fh, __meta__=np.array(meta), **packed(arrays)),
                          kept="no partial chunk is left")
         except OSError as exc:
             self.stop(str(exc))

@@ -190,7 +190,7 @@ def test_storable_values_round_trip_exactly(tmp_path, value):
     import json
     arrays = {}
     tree = cache.to_storable(value, arrays)
-    np.savez(tmp_path / "v.npz", __meta__=np.array(json.dumps(tree)), **arrays)
+    np.savez(tmp_path / "v.npz", __meta__=np.array(json.dumps(tree)), **cache.packed(arrays))
     with np.load(tmp_path / "v.npz", allow_pickle=False) as z:
         same(cache.from_storable(json.loads(str(z["__meta__"][()])), z), value)
 
@@ -202,7 +202,7 @@ def test_a_bvi_lib_dataclass_round_trips_and_foreign_classes_are_refused():
         warnings.simplefilter("ignore", UserWarning)
         res = chapter3_crossing("Left", 30.0, None, dt=1e-3, x_if=[9.0])
     arrays = {}
-    back = cache.from_storable(cache.to_storable(res, arrays), arrays)
+    back = cache.from_storable(cache.to_storable(res, arrays), cache.packed(arrays))
     assert type(back) is type(res)
     for name in ("IF_A", "IF_B", "IF_x", "x_if", "a_max"):
         same(getattr(back, name), getattr(res, name))
