@@ -132,15 +132,17 @@ def test_resume_in_parallel_recomputes_nothing(tmp_path, client):
     assert len(calls.read_text().split()) == 20
 
 
-def test_corrupt_chunk_is_discarded_and_recomputed(tmp_path):
+def test_corrupt_chunk_is_quarantined_and_recomputed(tmp_path):
     store = tmp_path / "s"
     rows = bvi.sweep(lambda i: i * 2, {"i": range(4)}, store=store, chunk_size=2, serial=True)
-    files = sorted(store.rglob("chunk-*.pkl"))
+    files = sorted(store.rglob("chunk-*.npz"))
     assert len(files) == 2
-    files[0].write_bytes(b"not a pickle")
-    with pytest.warns(cache.CacheWarning, match="unreadable"):
+    files[0].write_bytes(b"not a zip")
+    with pytest.warns(cache.CacheWarning, match="not a readable chunk.*moved to .*quarantine"):
         again = bvi.sweep(lambda i: i * 2, {"i": range(4)}, store=store, chunk_size=2, serial=True)
     assert [r["result"] for r in again] == [r["result"] for r in rows]
+    assert (files[0].parent / "quarantine" / files[0].name).read_bytes() == b"not a zip"     # kept as evidence
+    assert files[0].exists()                                                                 # recomputed, stored
 
 
 def flaky_log(path):
@@ -170,7 +172,7 @@ def test_failing_point_retried_once_and_reported(tmp_path, client, parallel):
 
 
 def test_timeout_says_what_is_left(client):
-    with pytest.raises(TimeoutError, match=r"no chunk finished within 0.5 s \(2 points left\)"):
+    with pytest.raises(TimeoutError, match=r"no chunk finished within 0.5 s \(2 points left; 0 of 2 points were done"):
         bvi.sweep(lambda i: time.sleep(30), {"i": [0, 1]}, client=client, chunk_size=1, timeout=0.5)
 
 
@@ -205,25 +207,44 @@ ENV_SCRIPT = textwrap.dedent("""
 """)
 
 
+def start_scheduler_and_worker(tmp_path, procs):
+    """`dask scheduler` and one `dask worker` on 127.0.0.1 (appended to `procs`); returns the address."""
+    import json
+    sched_file = tmp_path / "scheduler.json"
+    dask_cli = [sys.executable, "-m", "distributed.cli.dask_scheduler"]
+    procs.append(subprocess.Popen(dask_cli + ["--host", "127.0.0.1", "--port", "0", "--no-dashboard",
+                                              "--scheduler-file", str(sched_file)],
+                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+    t0 = time.time()
+    while not sched_file.exists() and time.time() - t0 < 120:
+        time.sleep(0.2)
+    assert sched_file.exists(), "the scheduler did not start within 120 s"
+    time.sleep(0.5)
+    address = json.loads(sched_file.read_text())["address"]
+    procs.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", address,
+                                   "--nthreads", "1", "--nworkers", "1", "--no-dashboard", "--host", "127.0.0.1"],
+                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+    return address
+
+
+def stop(procs):
+    for p in procs:
+        if p.poll() is None:
+            p.terminate()
+    for p in procs:
+        try:
+            p.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            p.wait(timeout=30)
+
+
 def test_env_variable_points_sweeps_at_a_separate_scheduler(tmp_path):
     """dask scheduler + dask worker started here on 127.0.0.1; BVI_DASK_SCHEDULER=tcp://... makes an
     unchanged sweep call run there."""
-    sched_file = tmp_path / "scheduler.json"
-    dask_cli = [sys.executable, "-m", "distributed.cli.dask_scheduler"]
     procs = []
     try:
-        procs.append(subprocess.Popen(dask_cli + ["--host", "127.0.0.1", "--port", "0", "--no-dashboard",
-                                                  "--scheduler-file", str(sched_file)],
-                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
-        t0 = time.time()
-        while not sched_file.exists() and time.time() - t0 < 60:
-            time.sleep(0.2)
-        assert sched_file.exists(), "the scheduler did not start within 60 s"
-        import json
-        address = json.loads(sched_file.read_text())["address"]
-        procs.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", address,
-                                       "--nthreads", "1", "--nworkers", "1", "--no-dashboard", "--host", "127.0.0.1"],
-                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        address = start_scheduler_and_worker(tmp_path, procs)
         script = tmp_path / "run.py"
         script.write_text(ENV_SCRIPT)
         out = subprocess.run([sys.executable, str(script)], env=dict(os.environ, BVI_DASK_SCHEDULER=address,
@@ -233,13 +254,49 @@ def test_env_variable_points_sweeps_at_a_separate_scheduler(tmp_path):
         workers = eval(out.stdout.strip().splitlines()[-1])
         assert len(workers) == 1 and workers[0].startswith("tcp://127.0.0.1:")
     finally:
-        for p in procs:
-            p.terminate()
-        for p in procs:
-            try:
-                p.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                p.kill()
+        stop(procs)
+
+
+LOSE_SCRIPT = textwrap.dedent("""
+    import sys, time
+    import bvi_lib as bvi
+    def f(i):
+        time.sleep(0.3)
+        return float(i)
+    bvi.sweep(f, {"i": range(40)}, store=sys.argv[1], chunk_size=2)
+""")
+
+
+@pytest.mark.slow
+def test_scheduler_killed_mid_sweep_says_what_was_kept(tmp_path):
+    """Issue 21 item 4: the scheduler is killed (SIGKILL) once some chunks are stored; the sweep ends
+    with one ConnectionError line naming BVI_DASK_TIMEOUT, BVI_SWEEP_TIMEOUT, the points done and the
+    store folder (independent check: the chunk files on disk), not a raw 'OSError: Timed out'."""
+    procs = []
+    try:
+        address = start_scheduler_and_worker(tmp_path, procs)
+        script, store = tmp_path / "run.py", tmp_path / "store"
+        script.write_text(LOSE_SCRIPT)
+        run = subprocess.Popen([sys.executable, str(script), str(store)], stderr=subprocess.PIPE, text=True,
+                               env=dict(os.environ, BVI_DASK_SCHEDULER=address, BVI_QUIET="1",
+                                        BVI_DASK_TIMEOUT="90"))
+        t0 = time.time()
+        while len(list(store.rglob("chunk-*.npz"))) < 2 and time.time() - t0 < 240 and run.poll() is None:
+            time.sleep(0.1)
+        procs[0].kill()
+        _, err = run.communicate(timeout=240)
+        assert run.returncode != 0
+        lines = [ln for ln in err.splitlines() if ln.startswith("ConnectionError: ")]
+        assert len(lines) == 1, err[-3000:]
+        last = lines[0]
+        assert last.startswith("ConnectionError: sweep : lost the Dask scheduler tcp://127.0.0.1:")
+        assert len(last) < 700
+        for text in ("BVI_DASK_TIMEOUT=90 s", "BVI_SWEEP_TIMEOUT=1800 s", "points were done, stored in", str(store)):
+            assert text in last
+        n_done = int(last.split(" of 40 points were done")[0].rsplit(";", 1)[1].split()[-1])
+        assert n_done == 2 * len(list(store.rglob("chunk-*.npz"))) and 4 <= n_done < 40
+    finally:
+        stop(procs)
 
 
 def test_unreachable_scheduler_is_a_clear_error(tmp_path):
@@ -285,3 +342,106 @@ def test_fingerprint_sees_bound_and_default_arguments():
     assert fp(h) != fp(g)                                            # same code, other default
     with pytest.raises(TypeError, match="exact"):
         fp(partial(g, k=object()))
+
+
+# --- issue 25: a plain script needs no main guard ------------------------------------------------------------
+
+#: A user's script: a sweep long enough (16 points of 0.5 s: 7.5 s serially, estimated from its first
+#: point) for "auto" to start the local cluster, then the README's posterior example with a small
+#: likelihood table (5 levels x 16 passes; the README uses the default 15 x 100).
+PLAIN_SCRIPT = '''
+import json, os, sys, time
+import numpy as np
+import bvi_lib as bvi
+from bvi_lib import identify, drive_by
+
+def slow(i, seed_sequence):
+    time.sleep(0.5)
+    return os.getpid(), float(np.random.default_rng(seed_sequence).normal())
+
+rows = bvi.sweep(slow, {"i": range(16)}, seed=25)
+model = drive_by.base_model()
+passes = model.passes(70.0, 2, seed=1)
+post = identify.prestress_posterior(passes, vehicle=bvi.QuarterCar(mv=1000.0, kv=4.0e4, cv=0.0),
+                                    speed=10.0, dt=1e-3, bridge_of=drive_by.bridge_map("effective"),
+                                    road_of=drive_by.road_map("A"), levels=np.arange(0.0, 141.0, 2.0),
+                                    noise_std=0.0, cache_dir=sys.argv[1], n_sims=16,
+                                    table_levels=[0.0, 35.0, 70.0, 105.0, 140.0])
+print(json.dumps({"sweep": [r["result"][1] for r in rows],
+                  "elsewhere": sorted({r["result"][0] for r in rows} - {os.getpid()}) != [],
+                  "posterior": [post.mean, post.map, *post.interval(0.95)],
+                  "density": post.density.tolist()}))
+'''
+
+
+def run_script(tmp_path, name, guarded, scheduler):
+    """Run PLAIN_SCRIPT (as written, or under a main guard) in a fresh folder with a fresh cache;
+    `scheduler` None = BVI_DASK_SCHEDULER unset ("auto", as for a user)."""
+    folder = tmp_path / name
+    folder.mkdir()
+    text = PLAIN_SCRIPT
+    if guarded:
+        head, body = text.split("def slow", 1)
+        text = head + 'if __name__ == "__main__":\n' + textwrap.indent("def slow" + body, "    ")
+    (folder / "check.py").write_text(text)
+    env = {k: v for k, v in os.environ.items() if k != "BVI_DASK_SCHEDULER"}
+    env.update(BVI_QUIET="1", BVI_DASK_TIMEOUT="300")          # a loaded 2-core machine starts workers slowly
+    if scheduler:
+        env["BVI_DASK_SCHEDULER"] = scheduler
+    out = subprocess.run([sys.executable, "check.py", str(folder / "cache")], cwd=folder, env=env,
+                         capture_output=True, text=True, timeout=900)
+    assert out.returncode == 0, out.stderr[-3000:]
+    import json
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+@pytest.fixture(scope="module")
+def guarded_result(tmp_path_factory):
+    return run_script(tmp_path_factory.mktemp("guarded"), "guarded", True, None)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("scheduler", [None, "local"])
+def test_plain_script_without_main_guard(tmp_path, guarded_result, scheduler):
+    """Issue 25: an unguarded script whose sweep takes over 5 s, and the README's posterior example,
+    exit 0 with the results of the guarded script (independent check: the guarded run, which also
+    worked before the local workers became separate programs), under "auto" and under
+    BVI_DASK_SCHEDULER=local; and the sweep really ran on other processes (the local cluster)."""
+    got = run_script(tmp_path, "plain", False, scheduler)
+    assert got["elsewhere"] and guarded_result["elsewhere"]
+    assert got["sweep"] == guarded_result["sweep"]                                   # bitwise
+    np.testing.assert_allclose(got["posterior"], guarded_result["posterior"], rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(got["density"], guarded_result["density"], rtol=1e-12, atol=1e-300)
+    assert 0.0 < got["posterior"][0] < 140.0
+
+
+def test_slow_workers_give_the_warm_up_message(client, monkeypatch):
+    """Issue 21 item 4: distributed.wait(timeout=) raises TimeoutError; the message that names the
+    workers left and BVI_DASK_TIMEOUT is the one raised (it used to be an empty 'TimeoutError: ')."""
+    from bvi_lib import cluster
+    monkeypatch.setenv("BVI_DASK_TIMEOUT", "1")
+    monkeypatch.setattr(cluster, "warm_worker", lambda: time.sleep(4) or True)
+    with pytest.raises(TimeoutError, match=r"^(\d) of \1 Dask workers did not load bvi_lib within 1 s \(BVI_DASK_TIMEOUT\)"):
+        cluster.warm_all(client)
+
+
+@pytest.mark.parametrize("value", ["garbage", "tcp://", "8786", "local host:1"])
+def test_bad_scheduler_setting_names_the_variable(monkeypatch, value):
+    monkeypatch.setenv("BVI_DASK_SCHEDULER", value)
+    with pytest.raises(ValueError, match=f"BVI_DASK_SCHEDULER must be .*got {value!r}"):
+        bvi.sweep(lambda x: x, {"x": [1, 2]})
+
+
+@pytest.mark.parametrize("value, quiet", [("", False), ("0", False), ("false", False), ("No", False),
+                                          ("off", False), ("1", True), ("true", True), ("YES", True)])
+def test_quiet_setting(monkeypatch, value, quiet):
+    from bvi_lib import cluster
+    monkeypatch.setenv("BVI_QUIET", value)
+    assert cluster.quiet() is quiet
+
+
+def test_bad_quiet_setting_names_the_variable(monkeypatch):
+    from bvi_lib import cluster
+    monkeypatch.setenv("BVI_QUIET", "maybe")
+    with pytest.raises(ValueError, match="BVI_QUIET must be .*got 'maybe'"):
+        cluster.quiet()
