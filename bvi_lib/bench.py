@@ -152,6 +152,34 @@ def identify_section() -> None:
           f"{p.interval(0.95)[1]:.0f} %, truth 70 %)")
 
 
+def profile_section() -> None:
+    """Print the time of a profile posterior (notebook 05) from 10 passes of an unknown car: cold (the
+    tables of the 40-node VehiclePrior simulated), warm from the disk cache, warm in memory."""
+    import tempfile
+
+    from .drive_by import posterior, profile_studies as ps, tables
+
+    eff = ps.HYPOTHESIS_MAPS["effective"]
+    passes = ps.make_passes(eff(70.0), 10, [1, 2])
+    print("\nProfile posterior from 10 passes, car unknown (VehiclePrior: 40 nodes x 17 runs), chapter-4 bridge")
+    with tempfile.TemporaryDirectory() as cache:
+        times = []
+        for clear in (True, True, False):
+            if clear:
+                tables.clear_memory()
+            t0 = time.perf_counter()
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", UserWarning)
+                post = posterior.profile_posterior(passes, tables.VehiclePrior(), ps.base_setup(), eff,
+                                                   reference=ps.REFERENCE, cache_dir=cache, progress=False)
+            times.append(time.perf_counter() - t0)
+    lo, hi = post.camber.interval(0.95)
+    print(f"  {'cold (tables simulated)':<44} {times[0]:8.2f} s")
+    print(f"  {'warm, tables from the disk cache':<44} {times[1]:8.3f} s")
+    print(f"  {'warm, tables in memory':<44} {times[2]:8.3f} s   (camber level 95 % {lo:.1f}-{hi:.1f} %, "
+          f"truth {posterior.camber_level(eff(70.0), ps.REFERENCE):.1f} %)")
+
+
 def main() -> int:
     print("bvi_lib benchmark (best of several runs, this machine; numba loop is single-threaded)\n")
     rows = _bridge_rows()
@@ -183,4 +211,5 @@ def main() -> int:
                       f"{n / warm:10.3g} {hours:5.1f} h {hours * 3600 / cold:10.3g}x")
     sweep_section()
     identify_section()
+    profile_section()
     return 0

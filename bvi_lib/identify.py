@@ -1,6 +1,14 @@
 """Drive-by identification of the prestress level: a posterior over the level
 from N passes of a known vehicle, with the road's randomness in the likelihood.
 
+This is the spectral estimator of notebook 04.  It reads the prestress level
+from the camber the car rides and needs the car, the road class and the noise
+known exactly; :mod:`bvi_lib.drive_by.posterior` (notebook 05) estimates what
+the passes can tell -- the camber level and settlement -- with the car unknown,
+sign-keeping features and a fit check.  Its entry points are also reachable
+here: ``identify.VehiclePrior``, ``identify.profile_posterior``,
+``identify.settlement_posterior``.
+
 The question (beyond the thesis): given N passes of a known quarter car at a
 known speed over a bridge whose prestress level is unknown, what is the level,
 and how sure are we?  Each pass crossed its own unknown road realization, so
@@ -479,3 +487,17 @@ def prestress_posterior(passes, vehicle, speed: float, dt: float, bridge_of, roa
                       UserWarning, stacklevel=2)
     Y = np.array([model.features(rec) for rec in passes])
     return posterior(Y, lik, levels)
+
+
+#: The trustworthy drive-by estimate (camber level, settlement, unknown vehicle, fit check) lives in
+#: :mod:`bvi_lib.drive_by`; these names are reachable from here too, for the users of this module.
+_DRIVE_BY = {"VehiclePrior": "tables", "PassSetup": "passes", "PassRecord": "passes", "BridgePriors": "posterior",
+             "SettlementPrior": "posterior", "drive_by_posterior": "posterior", "profile_posterior": "posterior",
+             "settlement_posterior": "posterior", "FitWarning": "posterior"}
+
+
+def __getattr__(name):
+    if name in _DRIVE_BY:
+        import importlib
+        return getattr(importlib.import_module(f"{__package__}.drive_by.{_DRIVE_BY[name]}"), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

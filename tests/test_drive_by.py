@@ -1,4 +1,4 @@
-"""Studies around the drive-by estimator (bvi_lib.drive_by, drive_by_panel, drive_by_figures,
+"""Studies around the drive-by estimator (bvi_lib.drive_by: studies, panel, figures,
 thesis.peaks): shapes and bookkeeping on small runs, and physics checks against independent
 formulas (P/P_cr from Euler's load, the sign of the frequency change under each hypothesis, the
 undamped quarter car's spectral peak at sqrt(k/m)/2 pi)."""
@@ -10,7 +10,8 @@ import pytest
 
 matplotlib.use("Agg")
 
-from bvi_lib import drive_by, drive_by_figures, drive_by_panel, identify, thesis  # noqa: E402
+from bvi_lib import drive_by, identify, thesis  # noqa: E402
+from bvi_lib.drive_by import figures as drive_by_figures, panel as drive_by_panel  # noqa: E402
 from bvi_lib.thesis import peaks  # noqa: E402
 
 SMALL_TABLE = np.arange(0.0, 141.0, 35.0)
@@ -92,10 +93,18 @@ def test_figures_draw_from_results():
     model = drive_by.base_model("effective")
     lik = identify.synthetic_likelihood(model, SMALL_TABLE, n_sims=16, seed=3)
     cal = drive_by.calibrate(model, lik, n_truths=4, n_passes=(1, 3), seed=4, progress=False)
-    drive_by_figures.fig_calibration({"effective": cal, "geometric": cal})
-    drive_by_figures.fig_model_error({("effective", "effective"): cal})
-    drive_by_figures.fig_information({("effective", "with camber"): drive_by.information(lik, model)})
     import matplotlib.pyplot as plt
+    f, s = drive_by.information(lik, model)
+    figs = [drive_by_figures.fig_calibration({"effective": cal, "geometric": cal}),
+            drive_by_figures.fig_model_error({("effective", "effective"): cal}),
+            drive_by_figures.fig_information({("effective", "with camber"): (f, s)})]
+    for fig in figs:
+        for ax in fig.axes:
+            assert ax.get_xlabel() and ax.get_ylabel(), "every axis labelled"
+            assert ax.lines or ax.patches or ax.collections, "every axis draws data"
+    # the information figure draws exactly the computed line ratios
+    ydata = figs[2].axes[0].lines[0].get_ydata()
+    np.testing.assert_allclose(ydata, s)
     plt.close("all")
 
 

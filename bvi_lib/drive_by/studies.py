@@ -26,19 +26,19 @@ import pandas as pd
 
 import warnings
 
-from .bridge import G, Bridge
-from .cache import cached
-from .contact import contact_acceleration
-from .identify import PassModel, posterior, synthetic_likelihood
-from .metrics import amplitude_spectrum
-from .modal import modal_analysis
-from .precompute import Precomputation
-from .reference import yang_contact_point
-from .road import RoadProfile, ShiftedProfile
-from .simulate import simulate
-from .sweep import sweep
-from .thesis.params import EI_G_CH4, P_CH4, chapter4_bridge, table_4_2_quarter_car
-from .vehicles import QuarterCar
+from ..bridge import G, Bridge
+from ..cache import cached
+from ..contact import contact_acceleration
+from ..identify import PassModel, posterior, synthetic_likelihood
+from ..metrics import amplitude_spectrum
+from ..modal import modal_analysis
+from ..precompute import Precomputation
+from ..reference import yang_contact_point
+from ..road import RoadProfile, ShiftedProfile
+from ..simulate import simulate
+from ..sweep import sweep
+from ..thesis.params import EI_G_CH4, P_CH4, chapter4_bridge, table_4_2_quarter_car
+from ..vehicles import QuarterCar
 
 #: The two stiffness hypotheses: the thesis's effective rigidity (Eq. 4.17) with
 #: the geometric stiffness, or the gross rigidity with the geometric stiffness only.

@@ -14,10 +14,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .drive_by import HYPOTHESES, LEVELS, base_model
-from .drive_by_figures import HYP_STYLE
-from .identify import posterior, synthetic_likelihood
-from .panels import Control, Panel, View, steady_ylim
+from .studies import HYPOTHESES, LEVELS, base_model
+from .figures import HYP_STYLE
+from ..identify import posterior, synthetic_likelihood
+from ..panels import Control, Panel, View, steady_ylim
 
 SPEEDS = (10.0, 20.0, 30.0)
 CLASSES = ("A", "B", "C")
