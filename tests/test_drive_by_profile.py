@@ -378,3 +378,20 @@ def test_profile_figures_draw_their_data(known_tables):
         for ax in plt.figure(f).axes:
             assert ax.get_xlabel() and ax.get_ylabel()
     plt.close("all")
+
+
+def test_averaging_over_hypotheses_gives_their_probabilities(known_tables):
+    """A dict of maps: the states of each are weighed together; their probabilities sum to 1, a single
+    map has probability 1, and hypothesis_probabilities returns the averaged posterior's."""
+    geo = lambda pct: chapter4_bridge(pct, effective=False)
+    recs = _passes(bridge_of(60.0), 3, 91)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        both = posterior.drive_by_posterior(recs, known_tables, {"effective": bridge_of, "geometric": geo}, REF)
+        one = posterior.drive_by_posterior(recs, known_tables, bridge_of, REF, hypothesis="effective")
+    assert set(both.hypotheses) == {"effective", "geometric"}
+    assert sum(both.hypotheses.values()) == pytest.approx(1.0)
+    assert one.hypotheses == {"effective": pytest.approx(1.0)}
+    probs = posterior.hypothesis_probabilities(recs, known_tables, {"effective": bridge_of, "geometric": geo}, REF)
+    assert probs == pytest.approx(both.hypotheses)
+    assert both.camber.width() >= 0.9 * one.camber.width()      # marginalising a hypothesis cannot sharpen much

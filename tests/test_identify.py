@@ -200,3 +200,46 @@ def test_axle_tables_are_not_reused_across_approach_lengths():
         again = bvi.simulate(bridge, car, 10.0, dt=1e-3, modes=pre, exit_length=20.0)
         fresh = bvi.simulate(bridge, car, 10.0, dt=1e-3, n_modes=4, exit_length=20.0)
     np.testing.assert_allclose(again.vehicle_acceleration, fresh.vehicle_acceleration, rtol=0, atol=1e-12)
+
+
+def test_hartlap_and_simulation_term_hand_computed_at_small_counts():
+    """At 8 simulations per level both corrections are large: the covariance is the pooled, shrunk
+    residual covariance times nu / (nu - p - 1) (Hartlap et al. 2007), and the log-likelihood of N
+    passes uses N_eff = 1 / (1/N + 1/n_sims) -- both written out here by hand."""
+    rng = np.random.default_rng(12)
+    table = np.linspace(0.0, 140.0, 5)
+    n_sims, p = 8, 3
+    samples = rng.standard_normal((5, n_sims, p)) + table[:, None, None] / 100.0
+    lik = identify.SyntheticLikelihood.fit(table, samples)
+    resid = (samples - samples.mean(axis=1, keepdims=True)).reshape(-1, p)
+    nu = resid.shape[0] - 5                                      # 40 residuals, 5 level means
+    S = resid.T @ resid / nu
+    lam = p / (p + resid.shape[0])
+    shrunk = (1 - lam) * S + lam * np.diag(np.diag(S))
+    np.testing.assert_allclose(lik.cov, shrunk * nu / (nu - p - 1), rtol=1e-12)
+    assert nu / (nu - p - 1) == pytest.approx(35 / 31)             # 13 % here, 1e-4 at 5000 simulations
+    Y = rng.standard_normal((3, p))
+    d = Y.mean(axis=0) - lik.mu([70.0])[0]
+    n_eff = 1.0 / (1.0 / 3 + 1.0 / n_sims)                       # 2.18, not 3
+    expected = -0.5 * n_eff * d @ np.linalg.solve(lik.cov, d)
+    assert lik.log_likelihood(Y, [70.0])[0] == pytest.approx(expected, rel=1e-12)
+
+
+def test_every_pass_model_setting_changes_the_likelihood_key():
+    """The likelihood table's cache key follows every setting of the forward model (a key that
+    ignored noise_std once passed every test)."""
+    car = bvi.QuarterCar(mv=1000.0, kv=4.0e4, cv=0.0)
+    bridge_of = lambda pct: thesis.chapter4_bridge(pct)
+    road_of = lambda s: bvi.RoadProfile("A", 60.0, seed=s, amplitude="iso")
+    base = identify.PassModel(car, 10.0, 1e-3, bridge_of, road_of)
+    key0 = repr(base.key([0.0, 100.0]))
+    changes = {"vehicle": bvi.QuarterCar(mv=1001.0, kv=4.0e4, cv=0.0), "speed": 11.0, "dt": 2e-3, "noise_std": 0.01,
+               "band": (0.0, 5.0), "n_bands": 20, "response": "contact", "n_modes": 5, "approach_length": 10.0,
+               "initial": "none", "road_of": lambda s: bvi.RoadProfile("B", 60.0, seed=s, amplitude="iso"),
+               "bridge_of": lambda pct: thesis.chapter4_bridge(pct, effective=False)}
+    import dataclasses
+    fields = {f.name for f in dataclasses.fields(identify.PassModel) if f.init}
+    assert set(changes) == fields, fields - set(changes)
+    for name, value in changes.items():
+        m = dataclasses.replace(base, **{name: value})
+        assert repr(m.key([0.0, 100.0])) != key0, name

@@ -214,6 +214,9 @@ class DriveByPosterior:
     log_evidence : float
         Log marginal likelihood (up to a constant shared by every posterior of the same tables).
     n_passes : int
+    hypotheses : dict {str: float}
+        Posterior probability of each stiffness hypothesis (one, probability 1, unless
+        ``bridge_of`` was a dict).
     settings : dict
     """
 
@@ -227,6 +230,7 @@ class DriveByPosterior:
     noise_std: float
     log_evidence: float
     n_passes: int
+    hypotheses: dict = field(default_factory=dict)
     settings: dict = field(default_factory=dict, repr=False)
 
     @property
@@ -478,10 +482,15 @@ def drive_by_posterior(passes, tables: ProfileTables, bridge_of, reference: Brid
     tables : ProfileTables
         From :func:`bvi_lib.drive_by.tables.profile_tables` (its reference
         bridge, vehicle prior and setup).
-    bridge_of : callable level (%) -> Bridge
-        The stiffness hypothesis (for the prestress level only).
+    bridge_of : callable level (%) -> Bridge, or dict {name: callable}
+        The stiffness hypothesis.  It sets the prestress level's meaning and
+        also the sag the estimator expects for a camber (through EI), so a
+        wrong one biases the camber level too.  A dict averages over the
+        hypotheses (equal prior odds): the camber level is then marginalised
+        over them, and ``post.hypotheses`` gives their posterior probabilities.
     reference : Bridge, optional
-        The tables' reference (default ``bridge_of(100)``; must be the one the tables were made for).
+        The tables' reference (default ``bridge_of(100)``, the first map's for
+        a dict; must be the one the tables were made for).
     priors : BridgePriors, optional
     settlement : SettlementPrior, optional
     levels : array_like, optional
@@ -492,8 +501,10 @@ def drive_by_posterior(passes, tables: ProfileTables, bridge_of, reference: Brid
         Label recorded in the settings.
     """
     check_instance("tables", tables, ProfileTables)
-    if not callable(bridge_of):
-        raise TypeError(f"bridge_of must be a callable level (%) -> Bridge, got {type(bridge_of).__name__}")
+    maps = dict(bridge_of) if isinstance(bridge_of, dict) else {hypothesis or "hypothesis": bridge_of}
+    if not maps or not all(callable(f) for f in maps.values()):
+        raise TypeError(f"bridge_of must be a callable level (%) -> Bridge or a dict of them, got "
+                        f"{type(bridge_of).__name__}")
     passes = _passes(passes, tables)
     priors = BridgePriors() if priors is None else check_instance("priors", priors, BridgePriors)
     settlement = SettlementPrior() if settlement is None else check_instance("settlement", settlement,
@@ -502,7 +513,8 @@ def drive_by_posterior(passes, tables: ProfileTables, bridge_of, reference: Brid
     if levels.ndim != 1 or levels.size < 3 or not np.all(np.isfinite(levels)) or np.any(np.diff(levels) <= 0) \
             or levels[0] < 0:
         raise ValueError("levels must be an increasing 1-D grid of at least 3 finite prestress levels >= 0 (%)")
-    reference = bridge_of(100.0) if reference is None else check_instance("reference", reference, Bridge)
+    reference = next(iter(maps.values()))(100.0) if reference is None else check_instance("reference", reference,
+                                                                                         Bridge)
     if repr(reference) != tables.settings.get("reference"):
         raise ValueError("reference is not the bridge the tables were simulated for: pass the tables' reference")
     N = len(passes)
@@ -527,7 +539,8 @@ def drive_by_posterior(passes, tables: ProfileTables, bridge_of, reference: Brid
     dz = zbar[None, :] - mu_z                                                         # (J, nb)
     ll_z = -0.5 * n_eff_z * np.einsum("ji,ik,jk->j", dz, W_z, dz)                     # (J,)
 
-    states = prior_states(bridge_of, reference, levels, priors)
+    blocks = [prior_states(f, reference, levels, priors) for f in maps.values()]    # each (n_levels, n_draws)
+    states = {k: np.concatenate([b[k] for b in blocks], axis=1) for k in blocks[0]}
     theta = np.stack([states["gamma"], states["beta_c"], states["beta_s"]], axis=-1).reshape(-1, 3)   # (S, 3)
     G = tables.basis                                                                  # (J, K, 3 + n_sup)
     Gt, U = G[:, :, :3], G[:, :, 3:]
@@ -567,6 +580,8 @@ def drive_by_posterior(passes, tables: ProfileTables, bridge_of, reference: Brid
     # marginals
     n_lv, n_d = states["level"].shape
     w_state = w.sum(axis=(0, 2)).reshape(n_lv, n_d)
+    per = n_d // len(maps)
+    hyp = {name: float(w_state[:, i * per:(i + 1) * per].sum()) for i, name in enumerate(maps)}
     prestress = Posterior(levels, _density(levels, w_state.sum(axis=1)), N)
     camber = _camber_marginal(states["kappa"], w_state, levels, N)
     vehicle = VehiclePosterior(tables.cars, w.sum(axis=(0, 1)))
@@ -585,10 +600,10 @@ def drive_by_posterior(passes, tables: ProfileTables, bridge_of, reference: Brid
     n_free = 3 + (1 if m_ > 0 else 0) + sum(n > 1 for n in _prior_nodes(tables))
     dof = int(max(1, n_feat - n_free) + (N - 1) * n_feat)
     pvalue = float(stats.chi2.sf(chi2, dof))
-    settings = dict(tables.settings, hypothesis=hypothesis, priors=repr(priors), settlement=repr(settlement),
+    settings = dict(tables.settings, hypothesis=hypothesis or list(maps), priors=repr(priors), settlement=repr(settlement),
                     noise_std=sigma, levels=[float(levels[0]), float(levels[-1]), int(levels.size)])
     post = DriveByPosterior(camber, prestress, settle, vehicle, pvalue, float(chi2), dof, sigma, log_evidence, N,
-                            settings)
+                            hyp, settings)
     if post.flagged:
         warnings.warn(f"fit check: p = {pvalue:.2g} < 0.01 (chi^2 = {chi2:.0f} on {dof} dof): the passes are unlike "
                       f"anything the model makes -- check the road class, the vehicle prior, the noise and the "
@@ -703,15 +718,10 @@ def settlement_posterior(passes, vehicle, setup, bridge_of, **kw) -> SettlementP
 
 
 def hypothesis_probabilities(passes, tables: ProfileTables, maps: dict, reference: Bridge, **kw) -> dict:
-    """Posterior probabilities of stiffness hypotheses ``{name: bridge_of}`` (equal prior odds) from the
-    passes' evidence under each (:attr:`DriveByPosterior.log_evidence`, same tables and priors)."""
+    """Posterior probabilities of stiffness hypotheses ``{name: bridge_of}`` (equal prior odds, same tables
+    and priors): :attr:`DriveByPosterior.hypotheses` of the posterior averaged over them."""
     if not isinstance(maps, dict) or len(maps) < 2:
         raise TypeError("maps must be a dict of at least two {name: bridge_of} hypotheses")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)
-        ev = {name: drive_by_posterior(passes, tables, f, reference, hypothesis=name, **kw).log_evidence
-              for name, f in maps.items()}
-    top = max(ev.values())
-    w = {k: np.exp(v - top) for k, v in ev.items()}
-    s = sum(w.values())
-    return {k: float(v / s) for k, v in w.items()}
+        return drive_by_posterior(passes, tables, maps, reference, **kw).hypotheses

@@ -103,21 +103,22 @@ def fit_cases(tables, undamped_tables, n_cases: int = 10, n_passes: int = 10, se
 
     Cases: as modelled; class-B road data (estimator: A); a damped car (the base car, zeta = 0.16)
     fitted as the known undamped car (`undamped_tables`); data under the geometric hypothesis fitted
-    with the effective one.
+    with the effective one, and the same data with the estimator averaging over :data:`HYPOTHESIS_MAPS`.
     """
     eff, geo = HYPOTHESIS_MAPS["effective"], HYPOTHESIS_MAPS["geometric"]
-    cases = {"as modelled": (eff, base_setup(), tables),
-             "road class B (estimator: A)": (eff, base_setup(road_class="B"), tables),
-             "damped car fitted as undamped": (eff, base_setup(), undamped_tables),
-             "geometric bridge, effective estimator": (geo, base_setup(), tables)}
+    cases = {"as modelled": (eff, base_setup(), tables, eff),
+             "road class B (estimator: A)": (eff, base_setup(road_class="B"), tables, eff),
+             "damped car fitted as undamped": (eff, base_setup(), undamped_tables, eff),
+             "geometric bridge, effective estimator": (geo, base_setup(), tables, eff),
+             "geometric bridge, estimator averaging the hypotheses": (geo, base_setup(), tables, HYPOTHESIS_MAPS)}
     rows = []
-    for i, (name, (truth_map, setup, tab)) in enumerate(cases.items()):
+    for i, (name, (truth_map, setup, tab, estimator)) in enumerate(cases.items()):
         flags, hits, err = [], [], []
         for j in range(n_cases):
-            ss = np.random.SeedSequence([seed, i, j])
+            ss = np.random.SeedSequence([seed, i if i < 4 else 3, j])          # the last case: the same data as the 4th
             lv = float(np.random.default_rng(ss.spawn(1)[0]).uniform(10.0, 130.0))
             bridge = truth_map(lv)
-            post = _posterior(make_passes(bridge, n_passes, [seed, i, j, 1], setup), tab, eff)
+            post = _posterior(make_passes(bridge, n_passes, [seed, i if i < 4 else 3, j, 1], setup), tab, estimator)
             k = camber_level(bridge, REFERENCE)
             lo, hi = post.camber.interval(0.95)
             flags.append(post.flagged)
