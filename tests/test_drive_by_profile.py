@@ -395,3 +395,24 @@ def test_averaging_over_hypotheses_gives_their_probabilities(known_tables):
     probs = posterior.hypothesis_probabilities(recs, known_tables, {"effective": bridge_of, "geometric": geo}, REF)
     assert probs == pytest.approx(both.hypotheses)
     assert both.camber.width() >= 0.9 * one.camber.width()      # marginalising a hypothesis cannot sharpen much
+
+
+def test_every_robustness_row_perturbs_what_it_names():
+    """Each row of the robustness table applied to the design bridge, car and setup changes exactly the
+    quantity it names, by the stated amount (both signs)."""
+    from bvi_lib.drive_by import robustness as rb
+    for row in rb.ROWS:
+        for sign in (1, -1):
+            b = row.bridge(REF, sign)
+            car = row.car(rb.BASE_CAR, sign)
+            st = row.setup(SETUP, sign)
+            assert b.EI == pytest.approx(REF.EI * (1 + sign * row.modulus))
+            assert b.m == pytest.approx(REF.m * (1 + sign * row.self_weight))
+            assert b.prestress.Mo == pytest.approx(REF.prestress.Mo * (1 + sign * row.eccentricity))
+            assert b.prestress.P == REF.prestress.P
+            assert dict(b.settlement) == dict(row.settlement)
+            assert car.mv == pytest.approx(rb.BASE_CAR.mv * (1 + sign * row.mv))
+            assert car.kv == pytest.approx(rb.BASE_CAR.kv * (1 + sign * row.kv))
+            assert car.cv == (rb.BASE_CAR.cv if row.cv is None else row.cv)
+            assert st.speed == pytest.approx(SETUP.speed * (1 + sign * row.speed))
+            assert st.road_class == (row.road_class or SETUP.road_class) and st.noise_std == row.noise

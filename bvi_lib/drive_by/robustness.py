@@ -31,6 +31,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from ..bridge import Prestress
 from ..cache import cached, key_string
 from ..checks import check_int
 from ..modal import modal_analysis
@@ -73,7 +74,7 @@ class Perturbation:
         ps = bridge.prestress
         return dataclasses.replace(bridge, EI=bridge.EI * (1 + sign * self.modulus),
                                    m=bridge.m * (1 + sign * self.self_weight),
-                                   prestress=dataclasses.replace(ps, Mo=ps.Mo * (1 + sign * self.eccentricity)),
+                                   prestress=Prestress(P=ps.P, Mo=ps.Mo * (1 + sign * self.eccentricity)),
                                    settlement=dict(self.settlement))
 
     def setup(self, setup: PassSetup, sign: int) -> PassSetup:
