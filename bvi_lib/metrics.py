@@ -21,12 +21,31 @@ f_Nyquist`` and ``|X_0|/N`` at f = 0, ``X = FFT(a)`` of the N samples, so a
 sinusoid of amplitude ``a`` shows a peak of height ``a`` at its frequency (up
 to leakage).  The bin width is ``df = 1/(N dt)``: the record length fixes
 the frequency resolution.
+
+The thesis's spectrum (``convention="thesis"``)
+-----------------------------------------------
+Only for comparing with the thesis (Table 4.3, Figs. 4.17-4.24); the
+project's own results keep the physical axis.  The thesis's peaks are
+reproduced by Matlab's old ``fft(y, NFFT)`` example: the record is padded
+with zeros to ``NFFT = 2^nextpow2(N)`` samples, but bin k is labelled
+``k / (N dt)`` (the axis ``Fs*(0:L/2)/L`` of the unpadded record) instead of
+its true frequency ``k / (NFFT dt)``.  Every label is then the true
+frequency x ``NFFT / N``: x 65536/60001 = 1.092 for a 6 s record at dt =
+1e-4 s, x 32768/20001 = 1.638 for a 2 s one, and the labels still fall on
+the grid ``k / T`` of the record length T.  ``N`` and ``NFFT`` are those of
+the thesis's time step ``reference_dt`` (1e-4 s), whatever the step of the
+given record: at a coarser dt the spectrum is evaluated at the same true
+frequencies ``k / (NFFT reference_dt)`` (a chirp-z transform), so a coarse
+simulation gives the thesis's axis too.  Amplitudes keep the normalisation
+above (``2 |X_k| / N`` with the record's own N): padding does not change
+them.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.signal import czt
 
 from .checks import check_array, check_choice, check_number, check_positions, check_real
 from .statics import static_deflection
@@ -87,25 +106,84 @@ def rms(a) -> float:
     return float(np.sqrt(np.mean(a * a)))
 
 
-def amplitude_spectrum(a, dt: float):
+#: The thesis's time step (Sections 3.4.3, 4.4.1): its FFT lengths are those of records sampled at it.
+THESIS_DT = 1e-4
+
+
+def thesis_fft_length(n: int, dt: float, reference_dt: float = THESIS_DT) -> tuple:
+    """``(N, NFFT)`` of the thesis's FFT of a record of `n` samples at step `dt`.
+
+    ``N = round((n - 1) dt / reference_dt) + 1`` is the number of samples of
+    the same record at the thesis's step, ``NFFT = 2^nextpow2(N)`` (Matlab's
+    ``nextpow2``: the smallest power of two >= N).  E.g. 6 s at 1e-4 s:
+    (60001, 65536); 2 s: (20001, 32768).
+    """
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 2:
+        raise ValueError(f"n (samples) must be an int >= 2, got {n!r}")
+    dt = check_number("dt [s]", dt)
+    reference_dt = check_number("reference_dt [s]", reference_dt)
+    if dt < reference_dt * (1 - 1e-9):
+        raise ValueError(f"dt must be >= reference_dt = {reference_dt:g} s (the thesis's step), got {dt:g} s")
+    N = int(round((n - 1) * dt / reference_dt)) + 1
+    return N, 1 << int(np.ceil(np.log2(N)))
+
+
+def amplitude_spectrum(a, dt: float, convention: str = "physical", reference_dt: float = THESIS_DT):
     """One-sided amplitude spectrum (module docstring normalisation).
+
+    Parameters
+    ----------
+    a : array_like, shape (N,)
+    dt : float
+        Sampling step (s).
+    convention : {"physical", "thesis"}
+        ``"physical"`` (default): lines ``k / (N dt)``, ``k = 0 .. N//2``.
+        ``"thesis"``: the thesis's zero-padded FFT with its mislabelled axis
+        (module docstring): true frequencies ``k / (NFFT reference_dt)``,
+        returned labelled ``k / (N_ref reference_dt)``, ``k = 0 .. K`` with
+        ``K = NFFT/2`` at ``dt = reference_dt`` (fewer below a coarser
+        record's Nyquist); ``(N_ref, NFFT) =``
+        :func:`thesis_fft_length`.  Multiply a label by ``N_ref / NFFT`` for
+        the true frequency.
+    reference_dt : float
+        The thesis's step (s), used by ``convention="thesis"`` only.
 
     Returns
     -------
-    f : ndarray, shape (N//2 + 1,)  Hz
-    A : ndarray, shape (N//2 + 1,)  units of `a`
+    f : ndarray, shape (N//2 + 1,) or (K + 1,)  Hz (the thesis's labels with ``"thesis"``)
+    A : ndarray, same shape, units of `a`
     """
     a = check_array("a", a)
     dt = check_number("dt [s]", dt)
+    check_choice("convention", convention, ("physical", "thesis"))
     N = a.size
     if N < 2:
         raise ValueError(f"a must hold at least 2 samples, got {N}")
+    if convention == "thesis":
+        return _thesis_spectrum(a, dt, reference_dt)
     X = np.fft.rfft(a)
     A = 2.0 * np.abs(X) / N
     A[0] /= 2.0
     if N % 2 == 0:
         A[-1] /= 2.0
     return np.fft.rfftfreq(N, dt), A
+
+
+def _thesis_spectrum(a, dt, reference_dt):
+    """The thesis's padded FFT (see :func:`amplitude_spectrum`)."""
+    n_ref, nfft = thesis_fft_length(a.size, dt, reference_dt)
+    if abs(dt / reference_dt - 1) < 1e-9:
+        X = np.fft.rfft(a, nfft)                        # a padded with zeros to nfft samples
+        K = nfft // 2
+    else:                                               # the same true lines, below this record's Nyquist
+        df_true = 1.0 / (nfft * reference_dt)
+        K = int(np.floor(0.5 / (dt * df_true) * (1 - 1e-12)))
+        X = czt(a, K + 1, np.exp(-2j * np.pi * df_true * dt), 1.0)
+    A = 2.0 * np.abs(X) / a.size
+    A[0] /= 2.0
+    if abs(dt / reference_dt - 1) < 1e-9:
+        A[-1] /= 2.0                                    # the Nyquist line of the padded record
+    return np.arange(K + 1) / (n_ref * reference_dt), A
 
 
 def traversed_spectrum(profile, speed: float, length: float, dt: float = 1e-3):

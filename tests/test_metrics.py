@@ -138,3 +138,67 @@ def test_peak_error_closed_form():
 def test_peak_error_refuses(y, ref, match):
     with pytest.raises(ValueError, match=match):
         bvi.peak_error(y, ref)
+
+
+def test_thesis_spectrum_is_the_hand_built_padded_fft_with_the_record_axis():
+    """convention="thesis" against a hand-built Matlab ``fft(y, NFFT)`` example: zeros
+    appended to NFFT = 2^nextpow2(N) samples, bin k labelled k/(N dt) (not k/(NFFT dt)),
+    amplitude 2|Y_k|/N.  A 6 s record at dt = 1e-4 s has N = 60001, NFFT = 65536."""
+    dt, N = 1e-4, 60001
+    t = dt * np.arange(N)
+    a = 0.3 * np.sin(2 * np.pi * 10.07 * t) + 0.05 * np.cos(2 * np.pi * 1.3 * t)
+    assert bvi.metrics.thesis_fft_length(N, dt) == (60001, 65536)
+    assert bvi.metrics.thesis_fft_length(20001, dt) == (20001, 32768)
+    padded = np.concatenate([a, np.zeros(65536 - N)])
+    Y = np.fft.fft(padded)[:65536 // 2 + 1]
+    A_hand = 2 * np.abs(Y) / N
+    A_hand[0] /= 2
+    A_hand[-1] /= 2
+    f_hand = np.arange(65536 // 2 + 1) / (N * dt)
+    f, A = bvi.amplitude_spectrum(a, dt, convention="thesis")
+    np.testing.assert_allclose(f, f_hand, rtol=1e-14)
+    np.testing.assert_allclose(A, A_hand, rtol=1e-12, atol=1e-15)
+    # the mislabelling: the 10.07 Hz sinusoid peaks on the label 10.07 x NFFT/N = 11.0 Hz
+    fp, Ap = bvi.spectral_peak(f, A, fmin=5.0)
+    assert fp == pytest.approx(10.07 * 65536 / N, abs=0.5 / (N * dt))
+    assert Ap == pytest.approx(0.3, rel=0.02)                     # padding keeps the amplitude (up to leakage)
+    # the physical convention is unchanged by the new keyword
+    f0, A0 = bvi.amplitude_spectrum(a, dt)
+    f1, A1 = bvi.amplitude_spectrum(a, dt, convention="physical")
+    assert np.array_equal(f0, f1) and np.array_equal(A0, A1) and f0[1] == pytest.approx(1 / (N * dt))
+
+
+def test_thesis_spectrum_of_a_coarse_record_uses_the_thesis_lines():
+    """At dt = 1e-3 s (6001 samples for 6 s) the thesis's spectrum is evaluated on the
+    true lines k/(65536 x 1e-4 s), labelled k/(60001 x 1e-4 s); checked against a direct
+    DTFT sum  X(f) = sum_n a_n exp(-2 pi i f n dt)  and, for a band-limited signal,
+    against the padded FFT of the same signal sampled at 1e-4 s."""
+    T = 6.0
+    sig = lambda t: 0.2 * np.sin(2 * np.pi * 3.18 * t) + 0.1 * np.sin(2 * np.pi * 0.9 * t + 0.4)
+    dt = 1e-3
+    a = sig(np.arange(6001) * dt)
+    f, A = bvi.amplitude_spectrum(a, dt, convention="thesis")
+    assert f[1] == pytest.approx(1 / (60001 * 1e-4))
+    assert f[-1] * 60001 / 65536 < 0.5 / dt                        # below the coarse Nyquist
+    k = np.array([0, 7, 21, 300])
+    f_true = k / (65536 * 1e-4)
+    X = np.exp(-2j * np.pi * np.outer(f_true, np.arange(a.size) * dt)) @ a
+    A_direct = 2 * np.abs(X) / a.size
+    A_direct[0] /= 2
+    np.testing.assert_allclose(A[k], A_direct, rtol=1e-9, atol=1e-12)
+    fine = sig(np.arange(60001) * 1e-4)
+    f_fine, A_fine = bvi.amplitude_spectrum(fine, 1e-4, convention="thesis")
+    np.testing.assert_allclose(f_fine[:f.size], f, rtol=1e-14)
+    np.testing.assert_allclose(A[:200], A_fine[:200], atol=2e-3 * 0.2)
+    assert bvi.spectral_peak(f, A, fmin=2.0)[0] == bvi.spectral_peak(f_fine, A_fine, fmin=2.0)[0]
+    T_rec = (a.size - 1) * dt
+    assert T_rec == pytest.approx(T)
+
+
+def test_thesis_spectrum_rejects_bad_input():
+    with pytest.raises(ValueError, match="convention"):
+        bvi.amplitude_spectrum(np.ones(8), 1e-3, convention="matlab")
+    with pytest.raises(ValueError, match="reference_dt"):
+        bvi.amplitude_spectrum(np.ones(8), 1e-5, convention="thesis")
+    with pytest.raises(ValueError, match="n \\(samples\\)"):
+        bvi.metrics.thesis_fft_length(1, 1e-4)
