@@ -12,6 +12,11 @@ reproduction command gathers those files into ``output/report.json`` and
 ``output/report.md``.
 
 ``tolerance`` is relative: ``within = |reproduced - thesis| <= tolerance |thesis|``.
+
+The report's headline counts the items within and explains every remaining
+miss in one sentence per group: an item's ``reason`` (one sentence shared
+by the misses of one cause, given to :func:`compare`), or, without one, the
+first clause of its ``note`` (:func:`miss_reason`).
 """
 from __future__ import annotations
 
@@ -35,7 +40,7 @@ def verdict(ok) -> str:
 
 
 def compare(source: str, item: str, thesis: float, reproduced: float,
-            tolerance: float, note: str = "", quiet: bool = False, seeds=None) -> dict:
+            tolerance: float, note: str = "", quiet: bool = False, seeds=None, reason: str = "") -> dict:
     """Compare one thesis number with its reproduction and record it.
 
     Parameters
@@ -53,13 +58,17 @@ def compare(source: str, item: str, thesis: float, reproduced: float,
         Do not print.
     seeds : sequence of int, optional
         The random seeds behind a Monte Carlo number (recorded in the item).
+    reason : str
+        One sentence explaining why the item misses, shared by the misses of
+        one cause: the report's headline groups the misses by it (recorded
+        only when given).
 
     Returns
     -------
     dict with keys source, item, thesis, reproduced, tolerance, within,
     rel_error, note (and seeds, when given).
     """
-    for name, v in (("source", source), ("item", item), ("note", note)):
+    for name, v in (("source", source), ("item", item), ("note", note), ("reason", reason)):
         if not isinstance(v, str):
             raise TypeError(f"{name} must be a str, got {type(v).__name__} {v!r:.40}")
     thesis = check_real("thesis", thesis)
@@ -78,6 +87,8 @@ def compare(source: str, item: str, thesis: float, reproduced: float,
              "tolerance": tolerance, "within": bool(within), "rel_error": rel, "note": note}
     if seeds is not None:
         entry["seeds"] = [check_int("seeds[]", s, 0) for s in seeds]
+    if reason:
+        entry["reason"] = reason
     path = os.environ.get(REPORT_ENV)
     if path:
         with open(path, "a", encoding="utf-8") as fh:
@@ -89,15 +100,47 @@ def compare(source: str, item: str, thesis: float, reproduced: float,
     return entry
 
 
+def miss_reason(item: dict) -> str:
+    """The one-sentence explanation of a missed item: its ``reason``, else the
+    first clause of its ``note`` (up to the first ``;`` or ``. `` outside
+    brackets), else ``"no reason recorded"``."""
+    if item.get("reason"):
+        return item["reason"]
+    note, depth = item.get("note", ""), 0
+    for i, ch in enumerate(note):
+        if ch in "([":
+            depth += 1
+        elif ch in ")]":
+            depth -= 1
+        if depth == 0 and (ch == ";" or (ch == "." and note[i + 1:i + 2] in (" ", ""))):
+            return note[:i].strip()
+    return note.strip() or "no reason recorded"
+
+
+def headline(items: list) -> list:
+    """The report's first lines: ``x/N within`` and each remaining miss's reason,
+    grouped by source and reason (markdown lines)."""
+    n_in = sum(it["within"] for it in items)
+    lines = [f"**{n_in}/{len(items)} within** ({n_in} of {len(items)} thesis numbers reproduced within tolerance).", ""]
+    groups = {}
+    for it in items:
+        if not it["within"]:
+            groups.setdefault((it["source"], miss_reason(it)), []).append(it)
+    if groups:
+        lines += [f"The {len(items) - n_in} misses, each explained:", ""]
+        for (source, why), its in groups.items():
+            lines.append(f"- {source}, {len(its)} {'cell' if len(its) == 1 else 'cells'}: {why}.")
+        lines.append("")
+    return lines
+
+
 def write_report(items: list, out_dir) -> tuple:
     """Write ``report.json`` and ``report.md`` into `out_dir`; return the paths."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     jpath, mpath = out / "report.json", out / "report.md"
     jpath.write_text(json.dumps({"items": items}, indent=1), encoding="utf-8")
-    n_in = sum(it["within"] for it in items)
-    lines = ["# Reproduction report", "",
-             f"{n_in} of {len(items)} thesis numbers reproduced within tolerance.", ""]
+    lines = ["# Reproduction report", "", *headline(items)]
     by_source = {}
     for it in items:
         by_source.setdefault(it["source"], []).append(it)

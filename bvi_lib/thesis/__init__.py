@@ -17,7 +17,7 @@ here is re-exported, so ``from bvi_lib import thesis; thesis.chapter3_bridge()``
 reads as before.
 """
 from . import figures, panels
-from .calibration import fit_half_car_geometry
+from .calibration import fit_half_car_geometry, fit_nlgeom_restraint, nlgeom_errors
 from .params import (
                      A_T21,
                      CH2_DT,
@@ -43,6 +43,7 @@ from .params import (
                      SETTLEMENT_SUPPORT,
                      THESIS_S1,
                      THESIS_HOURS,
+                     THESIS_NLGEOM_FACTOR,
                      THESIS_S2,
                      chapter3_bridge,
                      chapter4_bridge,
@@ -69,7 +70,7 @@ from .tables import (
 )
 
 __all__ = [
-    "figures", "panels", "fit_half_car_geometry", "A_T21", "CH2_DT", "CH2_ZETA", "CH3_POINT_A", "CH3_POINT_B",
+    "figures", "panels", "fit_half_car_geometry", "fit_nlgeom_restraint", "nlgeom_errors", "THESIS_NLGEOM_FACTOR", "A_T21", "CH2_DT", "CH2_ZETA", "CH3_POINT_A", "CH3_POINT_B",
     "CH3_SETTLEMENT", "CH4_HALF_CAR_SPEED", "CH4_LEVELS", "E_T21", "EI_CH3", "EI_G_CH4", "FC_CH4", "I_T21",
     "M_CH3", "M_CH4", "MO_CH4", "MO_T21", "P_CH4", "P_T21", "RHO_T21", "RITZ_FUNCTIONS", "SETTLEMENT_SUPPORT",
     "THESIS_S1", "THESIS_HOURS", "THESIS_S2", "chapter3_bridge", "chapter4_bridge", "half_car",

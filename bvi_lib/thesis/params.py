@@ -134,6 +134,18 @@ def half_car(s1: float | None = None, s2: float | None = None) -> HalfCar:
                    s1=THESIS_S1 if s1 is None else s1, s2=THESIS_S2 if s2 is None else s2)
 
 
+#: Axial restraint of Abaqus's "Nlgeom on" runs of Table 3.1 (never stated), a FIT.
+#: Geometric nonlinearity raises every mode by about the same amount, growing
+#: with the square of the settlement: an axial tension T.  The membrane
+#: tension of the settled shape between axially restrained ends with EA =
+#: 32 GPa x 0.76 m^2 (:func:`bvi_lib.settlement_membrane_tension`) has that
+#: growth, but the Abaqus shifts are 2.2-3.1 x its; one factor on it, fitted
+#: by least squares to the relative errors of the 20 Nlgeom-on cells
+#: (:func:`bvi_lib.thesis.fit_nlgeom_restraint`: 2.636, largest error 0.03 %;
+#: with the plain membrane tension 0.18 %), is used, rounded.  Table 3.1's
+#: Nlgeom-on column is therefore not an independent check.
+THESIS_NLGEOM_FACTOR = 2.64
+
 #: Chapter 2 settings the thesis states (Section 2.4.3): 10 modes, dt = 5e-5 s,
 #: 1 % iteration tolerance, smooth road.  Not stated: the damping ratio;
 #: 0.02 is used, the value of Chapters 3 and 4.

@@ -1,6 +1,17 @@
 """Why does Table 4.3 put the spectral peaks of the stiff quarter cars above
 their own frequency?  Candidate causes, each tested with the solver.
 
+**Answer: the thesis's frequency axis.**  Its FFT pads each record with
+zeros to ``NFFT = 2^nextpow2(N)`` samples but labels bin k as ``k/(N dt)``
+(:func:`bvi_lib.metrics.amplitude_spectrum` with ``convention="thesis"``):
+every printed frequency is the true one x NFFT/N, x 1.092 at 10 m/s (N =
+60 001, NFFT = 65 536) and x 1.638 at 30 m/s (20 001, 32 768).  The
+``"thesis axis"`` variant of :func:`peak_causes` (the undamped cars of
+Table 4.2, read on that axis) gives 11.0 Hz at 10 m/s and 16.5 Hz at
+30 m/s for f_v = 10.07 Hz, where the thesis prints 11.17 and 15.5-16.5 Hz;
+no physical cause below does.  The amplitudes are another matter
+(:func:`amplitude_damping_sensitivity`).
+
 For cases 5-8 of Table 4.2 (f_v = 3.18 and 10.07 Hz) the thesis reports the
 peak of the body-acceleration amplitude spectrum at 3.33 / 5.5 Hz and
 11.17 / 16.5 Hz (10 / 30 m/s), above f_v, while an undamped quarter car on
@@ -13,6 +24,9 @@ for each candidate:
 - ``"Hann window"``: a window on the record instead of none;
 - ``"record x2"``: the record continued for another L/v after the exit (finer bins);
 - ``"displacement"``: the spectrum of the body displacement instead of acceleration;
+- ``"thesis axis"``: no change to the model; the spectrum of the thesis's
+  zero-padded FFT with its mislabelled axis (not in the default variants,
+  which stay those of notebook 04's table);
 - the bridge's own modes near the peaks (:func:`bridge_modes`, and how
   they move with the prestress).
 
@@ -35,6 +49,8 @@ from ..sweep import sweep
 from ..tables import read_table
 from ..vehicles import QuarterCar
 from .params import RITZ_FUNCTIONS, chapter4_bridge, table_4_2_quarter_car
+from .studies import cached_quarter_car_spectra
+from .tables import table_4_3_cells
 
 
 
@@ -47,7 +63,9 @@ def thesis_peak(case: int, speed: float, level: float, road_class: str = "A") ->
     raise KeyError(f"Table 4.3 has no cell case {case}, {speed:g} m/s, class {road_class}, {level:g} %")
 
 VARIANTS = ("as Table 4.2", "damping zeta=0.1", "damping zeta=0.3", "damping zeta=0.5", "damping zeta=0.7",
-            "Hann window", "record x2", "displacement")
+            "Hann window", "record x2", "displacement", "thesis axis")
+#: The variants :func:`peak_causes` runs by default (the candidate physical causes).
+DEFAULT_VARIANTS = VARIANTS[:-1]
 
 
 def _peak(f, A, fmin=0.2, fmax=20.0) -> float:
@@ -65,11 +83,13 @@ def _one(case, speed, variant, seed, level, dt, tables):
                  road=RoadProfile("A", L, seed=seed), t_extra=L / speed if variant == "record x2" else 0.0)
     if variant == "displacement":
         return _peak(*amplitude_spectrum(r.Z[:, 0], r.dt))
+    if variant == "thesis axis":
+        return _peak(*amplitude_spectrum(r.vehicle_acceleration, r.dt, convention="thesis"))
     a = r.vehicle_acceleration * (np.hanning(r.n_steps) if variant == "Hann window" else 1.0)
     return _peak(*amplitude_spectrum(a, r.dt))
 
 
-def peak_causes(cases=(3, 5, 7, 8), speeds=(10.0, 30.0), variants=VARIANTS, seeds=range(8), level: float = 100.0,
+def peak_causes(cases=(3, 5, 7, 8), speeds=(10.0, 30.0), variants=DEFAULT_VARIANTS, seeds=range(8), level: float = 100.0,
                 dt: float = 1e-4, progress=None) -> pd.DataFrame:
     """Most frequent spectral peak (Hz) over `seeds` for every case, speed and candidate cause.
 
@@ -107,3 +127,32 @@ def bridge_modes(levels=(60.0, 80.0, 100.0), n_modes: int = 6) -> pd.DataFrame:
     rows = {f"{lv:g} %": modal_analysis(chapter4_bridge(lv), n_modes, n_functions=RITZ_FUNCTIONS["Table 4.1"]
                                         ).frequencies_hz for lv in levels}
     return pd.DataFrame(rows, index=pd.Index(range(1, n_modes + 1), name="mode")).round(2)
+
+
+def amplitude_damping_sensitivity(cache_dir, zetas=(0.0, 0.01, 0.03, 0.1), n_seeds: int = 5,
+                                  dt: float = 1e-4) -> pd.DataFrame:
+    """How an unstated vehicle damping would change the comparison with Table 4.3.
+
+    For each damping ratio (``c = 2 zeta sqrt(k m)`` on every Table 4.2 car)
+    the quarter-car spectra are recomputed over roads ``0 .. n_seeds-1``
+    (:func:`~bvi_lib.thesis.studies.cached_quarter_car_spectra`, cached in
+    `cache_dir`) and every cell compared (:func:`~bvi_lib.thesis.tables.table_4_3_cells`).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Index (case, speed [m/s]) and a last row ``("all", "peaks within")``;
+        one column per zeta (``"zeta=0.03"``): the geometric mean over the
+        group's 9 cells (3 classes x 3 levels) of thesis amplitude / median
+        amplitude over the roads, and in the last row the number of the 144
+        peak frequencies within one bin on the thesis's axis.
+    """
+    out = {}
+    for z in zetas:
+        cells = pd.DataFrame(table_4_3_cells(cached_quarter_car_spectra(cache_dir, n_seeds, dt=dt, zeta=z)))
+        ratio = np.exp(np.log(cells.amp / cells.amp_median).groupby([cells.case, cells.speed_m_s]).mean())
+        ratio.loc[("all", "peaks within")] = int(cells.within.sum())
+        out[f"zeta={z:g}"] = ratio
+    df = pd.DataFrame(out)
+    df.index.names = ["case", "speed [m/s]"]
+    return df

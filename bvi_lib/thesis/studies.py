@@ -14,7 +14,7 @@ import numpy as np
 import pandas as pd
 
 from ..cache import cached
-from ..checks import check_choice
+from ..checks import check_choice, check_real
 from ..metrics import amplitude_spectrum, detectability, rms
 from ..modal import modal_analysis
 from ..precompute import Precomputation
@@ -314,9 +314,10 @@ class RoughnessMonteCarlo:
 
 def quarter_car_spectra(seeds, cases=range(1, 9), speeds=(10.0, 30.0), classes=("A", "B", "C"),
                         levels=CH4_LEVELS, dt: float = 1e-4, fmax: float = 20.0, progress=None,
-                        store=None) -> "QuarterCarSpectra":
+                        store=None, zeta: float = 0.0) -> "QuarterCarSpectra":
     """Amplitude spectra of the quarter-car accelerations of Section 4.4.4
-    over many roughness realizations.
+    over many roughness realizations, on the physical axis and on the
+    thesis's (``amplitude_spectrum(..., convention="thesis")``, for Table 4.3).
 
     By linearity (tested in tests/test_simulate.py) the acceleration on a
     rough road is the smooth-road acceleration (initial deflection + weight)
@@ -324,6 +325,9 @@ def quarter_car_spectra(seeds, cases=range(1, 9), speeds=(10.0, 30.0), classes=(
     ``s_c = 1, 2, 4`` for A, B, C (same phases).  So each (case, speed,
     level, seed) costs one roughness-only run instead of three.  The runs go
     through :func:`bvi_lib.sweep` (every core; resumable in `store`).
+
+    ``zeta`` > 0 gives the quarter cars a viscous damper ``c = 2 zeta
+    sqrt(k m)`` (Table 4.2 lists none; a sensitivity study only).
 
     Returns
     -------
@@ -334,8 +338,9 @@ def quarter_car_spectra(seeds, cases=range(1, 9), speeds=(10.0, 30.0), classes=(
     bridges = {lv: chapter4_bridge(lv) for lv in levels}
     modes = {lv: Precomputation(modal_analysis(b, 10, "ritz", n_functions=RITZ_FUNCTIONS["Table 4.1"]))
              for lv, b in bridges.items()}
-    cars = {c: table_4_2_quarter_car(c) for c in cases}
-    freqs, spectra, smooth_spectra = [], [], []
+    zeta = check_real("zeta (vehicle damping ratio)", zeta, lo=0.0)
+    cars = {c: _damped(table_4_2_quarter_car(c), zeta) for c in cases}
+    freqs, spectra, smooth_spectra, freqs_t, spectra_t = [], [], [], [], []
     for i, v in enumerate(speeds):
         smooth = {}
         for c in cases:
@@ -343,23 +348,40 @@ def quarter_car_spectra(seeds, cases=range(1, 9), speeds=(10.0, 30.0), classes=(
                 smooth[(c, lv)] = simulate(bridges[lv], cars[c], v, dt=dt, modes=modes[lv]).vehicle_acceleration
         f, _ = amplitude_spectrum(next(iter(smooth.values())), dt)
         in_band = f <= fmax
+        f_t, _ = amplitude_spectrum(next(iter(smooth.values())), dt, convention="thesis")
+        in_band_t = f_t <= fmax
         S = np.zeros((len(cases), len(classes), len(levels), len(seeds), in_band.sum()))
+        S_t = np.zeros((len(cases), len(classes), len(levels), len(seeds), in_band_t.sum()))
         rows = sweep(lambda seed, ci, li: simulate(bridges[levels[li]], cars[cases[ci]], v, dt=dt, modes=modes[levels[li]],
                                                    road=RoadProfile("A", 60.0, seed=seed), initial="none",
                                                    weight=False).vehicle_acceleration,
                      {"seed": seeds, "ci": range(len(cases)), "li": range(len(levels))}, progress=progress,
                      desc=f"quarter cars, {v:g} m/s", store=store,
-                     key={"study": "quarter_car_spectra", "cases": cases, "levels": levels, "speed": v, "dt": dt})
+                     key={"study": "quarter_car_spectra", "cases": cases, "levels": levels, "speed": v, "dt": dt,
+                          **({"zeta": zeta} if zeta else {})})
         for r in rows:
             a0 = smooth[(cases[r["ci"]], levels[r["li"]])]
             for k, s in enumerate(scale):
-                S[r["ci"], k, r["li"], seeds.index(r["seed"])] = amplitude_spectrum(a0 + s * r["result"], dt)[1][in_band]
+                a = a0 + s * r["result"]
+                S[r["ci"], k, r["li"], seeds.index(r["seed"])] = amplitude_spectrum(a, dt)[1][in_band]
+                S_t[r["ci"], k, r["li"], seeds.index(r["seed"])] = \
+                    amplitude_spectrum(a, dt, convention="thesis")[1][in_band_t]
         freqs.append(f[in_band])
         spectra.append(S)
+        freqs_t.append(f_t[in_band_t])
+        spectra_t.append(S_t)
         smooth_spectra.append(np.array([[amplitude_spectrum(smooth[(c, lv)], dt)[1][in_band] for lv in levels]
                                         for c in cases]))
     return QuarterCarSpectra(np.array(seeds), np.array(cases), np.array(speeds), np.array(classes),
-                             np.array(levels), tuple(freqs), tuple(spectra), tuple(smooth_spectra))
+                             np.array(levels), tuple(freqs), tuple(spectra), tuple(smooth_spectra),
+                             tuple(freqs_t), tuple(spectra_t), zeta)
+
+
+def _damped(car, zeta):
+    """`car` with a viscous damper of ratio `zeta` (unchanged at 0)."""
+    if zeta == 0.0:
+        return car
+    return type(car)(mv=car.mv, kv=car.kv, cv=2 * zeta * np.sqrt(car.kv * car.mv))
 
 
 @dataclass(frozen=True)
@@ -379,6 +401,14 @@ class QuarterCarSpectra:
         Amplitude spectra (m/s^2) on the rough roads.
     smooth : tuple of ndarray, one per speed, shape (n_cases, n_levels, n_f)
         Spectra on the smooth road.
+    thesis_frequencies : tuple of ndarray, one per speed, shape (n_ft,)
+        The thesis's frequency labels (Hz) of its zero-padded FFT
+        (:func:`bvi_lib.metrics.amplitude_spectrum` with
+        ``convention="thesis"``): true frequency x NFFT/N.
+    thesis_spectra : tuple of ndarray, one per speed, shape (n_cases, n_classes, n_levels, n_seeds, n_ft)
+        The rough-road spectra on those labels.
+    zeta : float
+        Vehicle damping ratio (0: Table 4.2's cars, no damper).
     """
 
     seeds: np.ndarray
@@ -389,6 +419,9 @@ class QuarterCarSpectra:
     frequencies: tuple
     spectra: tuple
     smooth: tuple
+    thesis_frequencies: tuple = ()
+    thesis_spectra: tuple = ()
+    zeta: float = 0.0
 
     @property
     def n_seeds(self) -> int:
@@ -411,6 +444,16 @@ class QuarterCarSpectra:
         li = self._index("level", self.levels, level)
         return self.frequencies[si], self.spectra[si][ci, ki, li]
 
+    def thesis_of(self, case, speed, road_class, level) -> tuple:
+        """As :meth:`of` on the thesis's axis: ``(labels (n_ft,), spectra (n_seeds, n_ft))``."""
+        if not self.thesis_spectra:
+            raise ValueError("these spectra were stored without the thesis's axis; recompute them")
+        si = self.speed_index(speed)
+        ci = self._index("case", self.cases, case)
+        ki = self._index("road_class", self.classes, road_class)
+        li = self._index("level", self.levels, level)
+        return self.thesis_frequencies[si], self.thesis_spectra[si][ci, ki, li]
+
     def detectability(self, speed, lo: int = 0, hi: int = -1) -> np.ndarray:
         """:func:`bvi_lib.metrics.detectability` at one speed, shape (n_cases, n_classes)."""
         return detectability(self.spectra[self.speed_index(speed)], lo, hi)
@@ -418,10 +461,13 @@ class QuarterCarSpectra:
     def to_arrays(self) -> dict:
         """Flat dict of arrays (for :func:`bvi_lib.cache.cached`)."""
         out = {"seeds": self.seeds, "cases": self.cases, "speeds": self.speeds, "classes": self.classes,
-               "levels": self.levels}
+               "levels": self.levels, "zeta": np.array(self.zeta)}
         for i in range(len(self.speeds)):
             out[f"frequencies_{i}"], out[f"spectra_{i}"], out[f"smooth_{i}"] = \
                 self.frequencies[i], self.spectra[i], self.smooth[i]
+            if self.thesis_spectra:
+                out[f"thesis_frequencies_{i}"], out[f"thesis_spectra_{i}"] = \
+                    self.thesis_frequencies[i], self.thesis_spectra[i]
         return out
 
     @classmethod
@@ -430,7 +476,10 @@ class QuarterCarSpectra:
         n = len(d["speeds"])
         return cls(d["seeds"], d["cases"], d["speeds"], d["classes"], d["levels"],
                    tuple(d[f"frequencies_{i}"] for i in range(n)), tuple(d[f"spectra_{i}"] for i in range(n)),
-                   tuple(d[f"smooth_{i}"] for i in range(n)))
+                   tuple(d[f"smooth_{i}"] for i in range(n)),
+                   tuple(d[f"thesis_frequencies_{i}"] for i in range(n) if f"thesis_frequencies_{i}" in d),
+                   tuple(d[f"thesis_spectra_{i}"] for i in range(n) if f"thesis_spectra_{i}" in d),
+                   float(d["zeta"]) if "zeta" in d else 0.0)
 
 
 def cached_roughness_monte_carlo(cache_dir, n_seeds: int = 50, speeds=(30.0, 40.0), dt: float = 1e-4,
@@ -446,11 +495,16 @@ def cached_roughness_monte_carlo(cache_dir, n_seeds: int = 50, speeds=(30.0, 40.
 
 
 def cached_quarter_car_spectra(cache_dir, n_seeds: int = 30, speeds=(10.0, 30.0), levels=CH4_LEVELS,
-                               dt: float = 1e-4, fmax: float = 20.0) -> QuarterCarSpectra:
+                               dt: float = 1e-4, fmax: float = 20.0, zeta: float = 0.0) -> QuarterCarSpectra:
     """:func:`quarter_car_spectra` over seeds ``0 .. n_seeds-1``, stored in ``cache_dir`` and reused
     (:func:`bvi_lib.cache.cached`)."""
-    key = {"seeds": n_seeds, "speeds": list(speeds), "levels": list(levels), "dt": dt, "fmax": fmax, "version": 2}
+    key = {"seeds": n_seeds, "speeds": list(speeds), "levels": list(levels), "dt": dt, "fmax": fmax, "version": 3}
+    name = "ch4_quarter_car_mc.npz"                     # the chapter's sweep; variants get their own file
+    if zeta:
+        key["zeta"] = zeta
+    if zeta or n_seeds != 30:
+        name = f"ch4_quarter_car_mc_zeta{zeta:g}_{n_seeds}roads.npz"
     return QuarterCarSpectra.from_arrays(cached(
-        Path(cache_dir) / "ch4_quarter_car_mc.npz", key,
+        Path(cache_dir) / name, key,
         lambda: quarter_car_spectra(range(n_seeds), speeds=list(speeds), levels=list(levels), dt=dt, fmax=fmax,
-                                    store=Path(cache_dir) / "sweeps").to_arrays()))
+                                    store=Path(cache_dir) / "sweeps", zeta=zeta).to_arrays()))

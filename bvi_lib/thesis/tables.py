@@ -17,10 +17,11 @@ import numpy as np
 import pandas as pd
 
 from ..bridge import Prestress
-from ..metrics import peak_statistics, rms
+from ..metrics import THESIS_DT, peak_statistics, rms, thesis_fft_length
 from ..modal import modal_analysis
 from ..precompute import Precomputation
 from ..simulate import simulate
+from ..checks import check_real
 from ..statics import settlement_membrane_tension
 from ..tables import read_table
 from .params import (
@@ -29,6 +30,7 @@ from .params import (
     CH2_ZETA,
     E_T21,
     RITZ_FUNCTIONS,
+    THESIS_NLGEOM_FACTOR,
     chapter3_bridge,
     chapter4_bridge,
     half_car,
@@ -50,10 +52,27 @@ _REF19_NOTE = ("Ref. [19]'s frequencies are a uniform 1.0132 x the exact ones on
 
 
 def _nlgeom_note(T, T_abaqus):
-    return (f"Nlgeom on: Abaqus shifts every mode by about the same amount, the signature of an axial "
-            f"tension T = 4 pi sqrt(m EI) df = {T_abaqus / 1e3:.0f} kN; the membrane tension of the settled "
-            f"shape with EA = 32 GPa x 0.76 m^2 and restrained ends is {T / 1e3:.0f} kN (used here). "
-            f"The Abaqus model's axial restraint and EA are not stated")
+    return (f"FIT: an axial tension T = {T / 1e3:.0f} kN, {THESIS_NLGEOM_FACTOR:g} x the membrane tension of the "
+            f"settled shape (EA = 32 GPa x 0.76 m^2, ends restrained), the factor fitted to the 20 Nlgeom-on "
+            f"cells (the Abaqus model's axial restraint and EA are not stated); this cell's shift alone "
+            f"gives T = 4 pi sqrt(m EI) df = {T_abaqus / 1e3:.0f} kN")
+
+
+def nlgeom_bridge(settlement_pct: float, factor: float = None):
+    """The Chapter 3 bridge settled by `settlement_pct` % of L at the centre
+    support, with the axial tension of Abaqus's "Nlgeom on" (Table 3.1):
+    ``T = factor x`` the membrane tension of the settled shape
+    (:func:`bvi_lib.settlement_membrane_tension`, EA = 32 GPa x 0.76 m^2,
+    ends restrained axially), applied as ``Prestress(P=-T)``.
+
+    ``factor`` defaults to :data:`~bvi_lib.thesis.params.THESIS_NLGEOM_FACTOR`,
+    a fit (:func:`~bvi_lib.thesis.calibration.fit_nlgeom_restraint`).
+    Returns ``(bridge, T)``.
+    """
+    factor = THESIS_NLGEOM_FACTOR if factor is None else check_real("factor (axial restraint)", factor, lo=0.0)
+    bridge = chapter3_bridge(settlement={1: settlement_pct / 100.0 * 36.0})
+    T = factor * settlement_membrane_tension(bridge, E_T21 * A_T21)
+    return bridge.with_(prestress=Prestress(P=-T)), T
 
 
 def _column_spec(name: str, row: dict):
@@ -72,8 +91,8 @@ def _column_spec(name: str, row: dict):
         pct = float(row["settlement_pct_L"])
         bridge = chapter3_bridge(settlement={1: pct / 100.0 * 36.0} if pct else None)
         if row["nlgeom"] == "on" and pct > 0:
-            T = settlement_membrane_tension(bridge, E_T21 * A_T21)
-            return bridge.with_(prestress=Prestress(P=-T)), "fe", None, TOL_EXACT, ("nlgeom", T)
+            bridge, T = nlgeom_bridge(pct)
+            return bridge, "fe", None, TOL_EXACT, ("nlgeom", T)
         return bridge, "fe", None, TOL_EXACT, ""
     if name == "Table 4.1":
         bridge = chapter4_bridge(row["prestress_pct"], effective=row["rigidity"] == "EI_e")
@@ -109,12 +128,13 @@ def frequency_table(name: str) -> list:
             cache[key] = modal_analysis(bridge, 10, method, n_functions=nf).frequencies_hz
         f = cache[key][row["mode"] - 1]
         within = abs(f - row["f_hz"]) <= tol * abs(row["f_hz"])
-        if isinstance(note, tuple):               # Table 3.1, Nlgeom on
+        fitted = isinstance(note, tuple)         # Table 3.1, Nlgeom on: always labelled as a fit
+        if fitted:
             df = row["f_hz"] - _abaqus_off(rows, row)
             T_ab = 4 * np.pi * np.sqrt(bridge.m * bridge.EI) * df
             note = _nlgeom_note(note[1], T_ab)
         out.append(dict(row, reproduced=float(f), method=method, n_functions=nf,
-                        tolerance=tol, within=bool(within), note=note if not within else ""))
+                        tolerance=tol, within=bool(within), note=note if fitted or not within else ""))
     return out
 
 
@@ -232,6 +252,15 @@ def table_2_4_cells(zeta: float = CH2_ZETA, initial: str = "modal", dt: float = 
     return rows
 
 
+#: Table 4.3 prints its frequencies to two decimals (Hz).
+TABLE_4_3_ROUNDING = 0.005
+
+
+def table_4_3_bin(f_hz: float, df: float) -> int:
+    """The bin index ``round(f / df)`` of a frequency on a line grid of spacing `df`."""
+    return int(round(f_hz / df))
+
+
 def table_4_3_cells(qc) -> list:
     """Every cell of Table 4.3 (spectral peak of the quarter-car acceleration)
     against the peaks of many road realizations.
@@ -239,6 +268,17 @@ def table_4_3_cells(qc) -> list:
     The thesis shows one unstated road per cell; here each cell is compared
     with the distribution of peaks over the realizations of `qc`
     (:func:`bvi_lib.metrics.peak_statistics`).
+
+    **The rule.** The thesis's peaks are read on its own frequency axis (the
+    zero-padded FFT with bins labelled ``k / (N dt)``,
+    :func:`bvi_lib.metrics.amplitude_spectrum` with ``convention="thesis"``).
+    A cell's peak frequency is within when the bin index of the most
+    frequent peak over the roads, ``round(f T)`` on that axis (``T = N dt``,
+    the record length), is at most one bin from the thesis's
+    ``round(f_thesis T)``: one bin for the thesis's single unknown road.
+    Comparing indices, not ``|df|``, keeps the thesis's two-decimal rounding
+    of ``k/6`` Hz (11.17 - 11.00 = 0.17 > 1/6) from failing a one-bin
+    difference.  In Hz: ``|f - f_thesis| <= df + 0.005`` Hz is the same rule.
 
     Parameters
     ----------
@@ -255,15 +295,34 @@ def table_4_3_cells(qc) -> list:
         there), ``within_bin`` (fraction of roads whose peak is within one
         line of the thesis's), ``df`` (line spacing, Hz), ``amp_median``,
         ``amp_p5``, ``amp_p95`` (peak amplitude, m/s^2), ``amp_rank`` (the
-        percentile of the thesis amplitude among them) and ``n`` (roads).
+        percentile of the thesis amplitude among them) and ``n`` (roads), all
+        on the physical axis; on the thesis's axis: ``f_thesis_axis`` (the
+        most frequent peak's label, Hz), ``f_true`` (that bin's true
+        frequency, Hz), ``df_thesis_axis`` (label spacing ``1/T``),
+        ``bin_thesis``, ``bin_reproduced`` (bin indices), ``share_thesis_axis``,
+        ``roads_within`` (fraction of roads whose peak is within one bin of
+        the thesis's), ``within`` (the rule above) and ``tolerance`` (the
+        same rule as a relative tolerance on ``f_hz``).
     """
     out = []
     for r in read_table("table_4_3_spectral_peaks"):
-        f, S = qc.of(r["case"], float(r["speed_m_s"]), r["road_class"], r["prestress_pct"])   # S: (n_seeds, n_f)
+        key = (r["case"], float(r["speed_m_s"]), r["road_class"], r["prestress_pct"])
+        f, S = qc.of(*key)                                                       # S: (n_seeds, n_f)
         ps = peak_statistics(f, S)
+        ft, St = qc.thesis_of(*key)
+        pt = peak_statistics(ft, St)
+        n_ref = int(round(1.0 / (pt.df * THESIS_DT)))
+        nfft = thesis_fft_length(n_ref, THESIS_DT)[1]
+        k_th, k_rep = table_4_3_bin(r["f_hz"], pt.df), table_4_3_bin(pt.f_mode, pt.df)
+        k_roads = np.round(pt.frequencies / pt.df).astype(int)
         out.append(dict(r, f_mode=ps.f_mode, share=ps.share, within_bin=ps.within_bin(r["f_hz"]), df=ps.df,
                         amp_median=ps.median(), amp_p5=ps.percentile(5), amp_p95=ps.percentile(95),
-                        amp_rank=ps.rank_of(r["amp"]), n=ps.n))
+                        amp_rank=ps.rank_of(r["amp"]), n=ps.n,
+                        f_thesis_axis=pt.f_mode, f_true=pt.f_mode * n_ref / nfft, df_thesis_axis=pt.df,
+                        bin_thesis=k_th, bin_reproduced=k_rep, share_thesis_axis=pt.share,
+                        roads_within=float(np.mean(np.abs(k_roads - k_th) <= 1)),
+                        within=abs(k_rep - k_th) <= 1,
+                        tolerance=(pt.df + TABLE_4_3_ROUNDING) / r["f_hz"]))
     return out
 
 
@@ -274,15 +333,19 @@ def table_4_3_frame(cells) -> pd.DataFrame:
     -------
     pandas.DataFrame
         Index (case, speed [m/s], class, P [%]); columns ``f thesis``, ``f
-        reproduced`` (Hz), ``share of roads``, ``f in bin`` (within one line
-        of the thesis), ``amp thesis``, ``amp median``, ``amp 5 %``, ``amp 95
+        thesis axis`` (the most frequent peak on the thesis's axis), ``bin
+        offset`` (its bin index minus the thesis's), ``f true`` (that bin's
+        true frequency), ``f physical`` (the most frequent peak of the
+        unpadded spectrum) (Hz), ``share of roads`` (peaking on ``f thesis
+        axis``), ``f in bin`` (the rule of :func:`table_4_3_cells`), ``amp thesis``, ``amp median``, ``amp 5 %``, ``amp 95
         %`` (m/s^2), ``amp in band`` (thesis inside the 5-95 % band) and
         ``thesis percentile``.
     """
     df = pd.DataFrame(cells)
     out = pd.DataFrame({
-        "f thesis": df.f_hz, "f reproduced": df.f_mode, "share of roads": df.share,
-        "f in bin": (df.f_mode - df.f_hz).abs() <= 1.01 * df.df,
+        "f thesis": df.f_hz, "f thesis axis": df.f_thesis_axis, "bin offset": df.bin_reproduced - df.bin_thesis,
+        "f true": df.f_true, "f physical": df.f_mode, "share of roads": df.share_thesis_axis,
+        "f in bin": df.within,
         "amp thesis": df.amp, "amp median": df.amp_median, "amp 5 %": df.amp_p5, "amp 95 %": df.amp_p95,
         "amp in band": (df.amp_p5 <= df.amp) & (df.amp <= df.amp_p95), "thesis percentile": df.amp_rank})
     out.index = pd.MultiIndex.from_frame(df[["case", "speed_m_s", "road_class", "prestress_pct"]],
