@@ -82,7 +82,10 @@ def _synthetic_quarter_car_spectra(peak_line=3, n_seeds=20):
         freqs.append(f)
         spectra.append(S)
     smooth = tuple(np.zeros((8, 3, f.size)) for f in freqs)
-    return thesis.QuarterCarSpectra(np.arange(n_seeds), cases, speeds, classes, levels, tuple(freqs), tuple(spectra), smooth)
+    # the thesis's labels of the same lines: k / (N dt), N = L/v / 1e-4 + 1 samples
+    labels = tuple(np.arange(40) / ((60.0 / v / 1e-4 + 1) * 1e-4) for v in speeds)
+    return thesis.QuarterCarSpectra(np.arange(n_seeds), cases, speeds, classes, levels, tuple(freqs), tuple(spectra), smooth,
+                                    labels, tuple(spectra))
 
 
 def test_table_4_3_cells_on_synthetic_spectra():
@@ -94,13 +97,20 @@ def test_table_4_3_cells_on_synthetic_spectra():
         assert c["f_mode"] == pytest.approx(3 * c["speed_m_s"] / 60.0) and c["share"] == 1.0
         assert c["df"] == pytest.approx(c["speed_m_s"] / 60.0) and c["n"] == 20
         assert c["amp_median"] == pytest.approx(1.095) and c["amp_p5"] < c["amp_median"] < c["amp_p95"]
+        assert c["f_thesis_axis"] == pytest.approx(3 / (60.0 / c["speed_m_s"] + 1e-4))
+        assert c["f_true"] == pytest.approx(c["f_thesis_axis"] * (60.0 / c["speed_m_s"] / 1e-4 + 1)
+                                            / (65536 if c["speed_m_s"] == 10 else 32768))
+        assert c["bin_reproduced"] == 3 and c["within"] == (abs(c["bin_thesis"] - 3) <= 1)
+        # the rule in Hz (the report's tolerance) is the same as the rule on bin indices
+        assert c["within"] == (abs(c["f_thesis_axis"] - c["f_hz"]) <= c["tolerance"] * c["f_hz"])
     frame = thesis.table_4_3_frame(cells)
     assert len(frame) == len(cells) and frame.index.names == ["case", "speed [m/s]", "class", "P [%]"]
-    # by hand: the peak line is 3 v / 60 (0.5 Hz at 10 m/s, 1.5 Hz at 30 m/s), one line is v / 60
-    assert frame.loc[(2, 10, "A", 60), "f in bin"]          # thesis 0.50 Hz: on the line
-    assert not frame.loc[(1, 10, "A", 60), "f in bin"]      # thesis 0.33 Hz: 0.17 Hz off, one line is 0.167 Hz
-    assert frame.loc[(1, 30, "A", 60), "f in bin"]          # thesis 1.00 Hz: one line (0.5 Hz) below 1.5 Hz
-    assert not frame.loc[(3, 10, "A", 60), "f in bin"]      # thesis 1.17 Hz
+    # by hand: the peak is bin 3 (label 3/6.0001 Hz at 10 m/s, 3/2.0001 Hz at 30 m/s); the thesis's bin is round(f T)
+    assert frame.loc[(2, 10, "A", 60), "f in bin"]          # thesis 0.50 Hz: bin 3
+    assert frame.loc[(1, 10, "A", 60), "f in bin"]          # thesis 0.33 Hz: bin 2, one bin (0.17 Hz > 1/6 Hz: rounding)
+    assert frame.loc[(1, 30, "A", 60), "f in bin"]          # thesis 1.00 Hz: bin 2
+    assert not frame.loc[(3, 10, "A", 60), "f in bin"]      # thesis 1.17 Hz: bin 7
+    assert frame.loc[(3, 10, "A", 60), "bin offset"] == -4
     # amplitudes: the synthetic 5-95 % band is [1.0095, 1.1805] m/s^2
     assert frame.loc[(6, 10, "B", 60), "amp in band"]       # thesis 1.09: inside
     assert frame.loc[(4, 30, "A", 100), "amp in band"]      # thesis 1.01: just above the lower edge 1.0095
@@ -240,3 +250,43 @@ def test_chapter4_figures(cheap):
     D = np.full((2, 8, 3), 2.5)
     _check(figures.detectability_figure(D, list(range(1, 9)), [thesis.table_4_2_quarter_car(c) for c in range(1, 9)],
                                         [10.0, 30.0], ["A", "B", "C"], 30), 2)
+
+
+def test_thesis_axis_figure_and_true_axis_table_on_synthetic_spectra():
+    """The figure draws the padded spectrum at label / (NFFT/N) and at the label; the true-axis
+    table divides Table 4.3's printed peaks by NFFT/N (65536/60001 at 10 m/s, 32768/20001 at 30 m/s)."""
+    from bvi_lib.thesis import peaks
+    qc = _synthetic_quarter_car_spectra()
+    assert qc.thesis_axis_factor(10.0) == pytest.approx(65536 / 60001)
+    assert qc.thesis_axis_factor(30.0) == pytest.approx(32768 / 20001)
+    fig = figures.thesis_axis_figure(qc, 7, thesis.table_4_2_quarter_car(7), peaks.thesis_peak, "A", 100, 0)
+    ax = fig.axes[1]
+    true_line, label_line = ax.lines[1], ax.lines[2]
+    np.testing.assert_allclose(true_line.get_xdata() * 32768 / 20001, label_line.get_xdata())
+    assert _labelled(fig)
+    plt.close(fig)
+    ta = peaks.true_axis_table(qc)
+    row = ta.loc[(7, 30.0)]
+    assert row["thesis, true axis [Hz]"] == pytest.approx(row["thesis [Hz]"] * 20001 / 32768, abs=0.005)
+    assert row["true / f_v"] == pytest.approx(1.0, abs=0.05)          # 16.5 Hz printed -> 10.07 Hz = f_v
+
+
+def test_peak_causes_thesis_axis_variant_reads_the_padded_fft():
+    """The undamped case 7 car (f_v = 10.07 Hz) at 30 m/s resonates at f_v; on the thesis's axis
+    that bin is labelled round(f_v x NFFT dt) / (N dt) = 33 / 2.0001 = 16.50 Hz (closed form)."""
+    from bvi_lib.thesis import peaks
+    df = peaks.peak_causes(cases=(7,), speeds=(30.0,), variants=("as Table 4.2", "thesis axis"), seeds=range(2),
+                           progress=False)
+    fv = thesis.table_4_2_quarter_car(7).frequency_hz
+    assert df.loc[(7, 30.0), "as Table 4.2"] == pytest.approx(10.0)
+    assert df.loc[(7, 30.0), "thesis axis"] == pytest.approx(round(fv * 32768e-4) / 2.0001, abs=0.01)
+    assert "thesis axis" not in peaks.DEFAULT_VARIANTS               # notebook 04's table keeps its columns
+
+
+def test_nlgeom_fit_is_labelled_and_reproduces_the_column():
+    """Table 3.1, Nlgeom on: with the fitted factor every cell is within 0.1 %; the plain membrane
+    tension (factor 1) misses (0.18 % at 0.2 %, mode 1); every Nlgeom-on row says FIT."""
+    assert np.abs(thesis.nlgeom_errors(thesis.THESIS_NLGEOM_FACTOR)).max() < 1e-3
+    assert np.abs(thesis.nlgeom_errors(1.0)).max() > 1e-3
+    rows = [r for r in thesis.frequency_table("Table 3.1") if r["nlgeom"] == "on"]
+    assert len(rows) == 20 and all(r["within"] and r["note"].startswith("FIT") for r in rows)

@@ -520,6 +520,37 @@ def quarter_car_spectra_case(qc, case: int, vehicle, seed_index: int = 0):
     return fig
 
 
+def thesis_axis_figure(qc, case: int, vehicle, thesis_peak, road_class: str = "A", level=100, seed_index: int = 0):
+    """Why Table 4.3's peaks sit above f_v: one case's spectrum (one road) at each
+    speed, the thesis's zero-padded FFT drawn on its true frequencies and on the
+    thesis's labels (true x NFFT/N), beside the unpadded spectrum.
+
+    Parameters
+    ----------
+    qc : QuarterCarSpectra
+    vehicle : QuarterCar
+        The case's car (for f_v).
+    thesis_peak : callable
+        ``thesis_peak(case, speed, level, road_class) -> Hz`` (Table 4.3).
+    """
+    fig, axes = plt.subplots(1, len(qc.speeds), figsize=(11, 3.6), squeeze=False)
+    for ax, v in zip(axes[0], qc.speeds):
+        f, S = qc.of(case, v, road_class, level)
+        ft, St = qc.thesis_of(case, v, road_class, level)
+        r = qc.thesis_axis_factor(v)
+        ax.plot(f, S[seed_index], "o", ms=3, color="0.5", label="unpadded FFT, lines k/(N dt)")
+        ax.plot(ft / r, St[seed_index], "-", color="C0", label="padded FFT, true frequency k/(NFFT dt)")
+        ax.plot(ft, St[seed_index], "--", color="C3", label=f"padded FFT, thesis's label k/(N dt) (x {r:.3f})")
+        ax.axvline(vehicle.frequency_hz, color="k", ls=":", lw=1, label=f"f$_v$ = {vehicle.frequency_hz:.2f} Hz")
+        ax.axvline(thesis_peak(case, v, level, road_class), color="C3", lw=3, alpha=0.3, label="Table 4.3 peak")
+        lo, hi = 0.6 * vehicle.frequency_hz, 2.0 * vehicle.frequency_hz
+        ax.set(xlim=(lo, hi), xlabel="frequency [Hz]", ylabel="amplitude [m/s$^2$]",
+               title=f"case {case}, {v:g} m/s, class {road_class}, {level} %, seed {qc.seeds[seed_index]}")
+    legends(axes, fontsize=7)
+    fig.suptitle("The thesis's frequency axis: zero padding to 2$^{nextpow2(N)}$ with bins labelled k/(N dt)")
+    return fig
+
+
 def by_case(runs: dict, cases, y, ylabel: str, fig_no: str, x="time", xlabel="t [s]"):
     """One panel per Table 4.2 case, one curve per road class (Figs. 4.25, 4.28).
 

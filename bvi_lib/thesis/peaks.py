@@ -156,3 +156,56 @@ def amplitude_damping_sensitivity(cache_dir, zetas=(0.0, 0.01, 0.03, 0.1), n_see
     df = pd.DataFrame(out)
     df.index.names = ["case", "speed [m/s]"]
     return df
+
+
+def true_axis_table(qc) -> pd.DataFrame:
+    """Table 4.3's peak frequencies moved back to their true frequencies.
+
+    For every case and speed: the median over the 9 cells (classes x levels)
+    of the thesis's printed peak, the same divided by the thesis's axis
+    factor NFFT/N (:meth:`~bvi_lib.thesis.studies.QuarterCarSpectra.thesis_axis_factor`),
+    both over f_v, and how many true bins (``1/(NFFT dt)``) the true one lies
+    from f_v.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Index (case, speed [m/s]); columns ``f_v [Hz]``, ``thesis [Hz]``,
+        ``thesis, true axis [Hz]``, ``thesis / f_v``, ``true / f_v``,
+        ``true bins from f_v``.
+    """
+    rows = read_table("table_4_3_spectral_peaks")
+    out = []
+    for case in sorted({r["case"] for r in rows}):
+        fv = table_4_2_quarter_car(case).frequency_hz
+        for v in sorted({float(r["speed_m_s"]) for r in rows}):
+            f = float(np.median([r["f_hz"] for r in rows if r["case"] == case and float(r["speed_m_s"]) == v]))
+            k = qc.thesis_axis_factor(v)
+            bin_true = v / 60.0 / k                     # 1 / (NFFT dt) = (1/T) (N/NFFT)
+            out.append({"case": case, "speed [m/s]": v, "f_v [Hz]": round(fv, 2), "thesis [Hz]": f,
+                        "thesis, true axis [Hz]": round(f / k, 2), "thesis / f_v": round(f / fv, 2),
+                        "true / f_v": round(f / k / fv, 2), "true bins from f_v": round((f / k - fv) / bin_true, 1)})
+    return pd.DataFrame(out).set_index(["case", "speed [m/s]"])
+
+
+#: The one-sentence reasons of Table 4.3's peak-frequency misses (report headline).
+COUPLED_REASON = ("case 6 (10 t at f_v = 3.18 Hz) couples with the bridge's first mode (3.16-3.28 Hz): its peak "
+                  "moves with the road, so the thesis's single unknown road decides the cell")
+RARE_ROAD_REASON = ("the thesis's peak lies two or more bins from the most frequent one, where a minority of the "
+                    "roads put it: the thesis's single road is not a typical one")
+
+
+def peak_miss_reason(cell: dict) -> str:
+    """Why a Table 4.3 peak-frequency cell (:func:`~bvi_lib.thesis.tables.table_4_3_cells`)
+    misses: :data:`COUPLED_REASON` when the car's f_v is within 5 % of the bridge's
+    first frequency at the cell's prestress, else :data:`RARE_ROAD_REASON`."""
+    f1 = modal_analysis(chapter4_bridge(cell["prestress_pct"]), 1,
+                        n_functions=RITZ_FUNCTIONS["Table 4.1"]).frequencies_hz[0]
+    fv = table_4_2_quarter_car(cell["case"]).frequency_hz
+    return COUPLED_REASON if abs(fv / f1 - 1) < 0.05 else RARE_ROAD_REASON
+
+
+#: The one-sentence reason of Table 4.3's amplitude misses (report headline).
+AMPLITUDE_REASON = ("not reproducible from what the thesis states: the amplitudes of the resonant cars depend on "
+                    "an unstated vehicle damping or road content, and no single damping fits every case "
+                    "(notebook 03, amplitude sensitivity)")

@@ -15,7 +15,7 @@ import pandas as pd
 
 from ..cache import cached
 from ..checks import check_choice, check_real
-from ..metrics import amplitude_spectrum, detectability, rms
+from ..metrics import THESIS_DT, amplitude_spectrum, detectability, rms, thesis_fft_length
 from ..modal import modal_analysis
 from ..precompute import Precomputation
 from ..road import ISO_CLASSES, RoadProfile
@@ -443,6 +443,13 @@ class QuarterCarSpectra:
         ki = self._index("road_class", self.classes, road_class)
         li = self._index("level", self.levels, level)
         return self.frequencies[si], self.spectra[si][ci, ki, li]
+
+    def thesis_axis_factor(self, speed) -> float:
+        """``NFFT / N`` at `speed`: the thesis's label over the true frequency of a bin
+        (1.092 for 6 s, 1.638 for 2 s at dt = 1e-4 s)."""
+        f = self.thesis_frequencies[self.speed_index(speed)]
+        n_ref = int(round(1.0 / ((f[1] - f[0]) * THESIS_DT)))
+        return thesis_fft_length(n_ref, THESIS_DT)[1] / n_ref
 
     def thesis_of(self, case, speed, road_class, level) -> tuple:
         """As :meth:`of` on the thesis's axis: ``(labels (n_ft,), spectra (n_seeds, n_ft))``."""

@@ -17,7 +17,7 @@ import numpy as np
 import pandas as pd
 
 from ..bridge import Prestress
-from ..metrics import THESIS_DT, peak_statistics, rms, thesis_fft_length
+from ..metrics import peak_statistics, rms
 from ..modal import modal_analysis
 from ..precompute import Precomputation
 from ..simulate import simulate
@@ -311,14 +311,12 @@ def table_4_3_cells(qc) -> list:
         ps = peak_statistics(f, S)
         ft, St = qc.thesis_of(*key)
         pt = peak_statistics(ft, St)
-        n_ref = int(round(1.0 / (pt.df * THESIS_DT)))
-        nfft = thesis_fft_length(n_ref, THESIS_DT)[1]
         k_th, k_rep = table_4_3_bin(r["f_hz"], pt.df), table_4_3_bin(pt.f_mode, pt.df)
         k_roads = np.round(pt.frequencies / pt.df).astype(int)
         out.append(dict(r, f_mode=ps.f_mode, share=ps.share, within_bin=ps.within_bin(r["f_hz"]), df=ps.df,
                         amp_median=ps.median(), amp_p5=ps.percentile(5), amp_p95=ps.percentile(95),
                         amp_rank=ps.rank_of(r["amp"]), n=ps.n,
-                        f_thesis_axis=pt.f_mode, f_true=pt.f_mode * n_ref / nfft, df_thesis_axis=pt.df,
+                        f_thesis_axis=pt.f_mode, f_true=pt.f_mode / qc.thesis_axis_factor(key[1]), df_thesis_axis=pt.df,
                         bin_thesis=k_th, bin_reproduced=k_rep, share_thesis_axis=pt.share,
                         roads_within=float(np.mean(np.abs(k_roads - k_th) <= 1)),
                         within=abs(k_rep - k_th) <= 1,
