@@ -12,7 +12,7 @@ from bvi_lib import thesis
 
 EXPECTED_OFF = {
     "Table 2.2": {("Ref. [19]", m) for m in range(1, 11)},
-    "Table 3.1": {("Abaqus 0.2 on", 1), ("Abaqus 0.2 on", 2)},
+    "Table 3.1": set(),          # Nlgeom on: matched with the fitted axial restraint (THESIS_NLGEOM_FACTOR, a fit)
     "Table 4.1": set(),
 }
 

@@ -147,9 +147,12 @@ def half_car(s1: float | None = None, s2: float | None = None) -> HalfCar:
 THESIS_NLGEOM_FACTOR = 2.64
 
 #: Chapter 2 settings the thesis states (Section 2.4.3): 10 modes, dt = 5e-5 s,
-#: 1 % iteration tolerance, smooth road.  Not stated: the damping ratio;
-#: 0.02 is used, the value of Chapters 3 and 4.
-CH2_DT, CH2_ZETA = 5e-5, 0.02
+#: 1 % iteration tolerance, smooth road.  Not stated: the damping ratio.
+#: None is used (zeta = 0), decided by Table 2.4 (the sensitivity of notebook
+#: 01): with zeta = 0 and the camber of Eq. (2.10) 23 of its 24 cells are
+#: within 15 % (largest error 16.2 %; 24/24, largest 11.3 %, with the exact
+#: camber), with Chapters 3-4's 0.02 two 10 m/s cells are 17-19 % low.
+CH2_DT, CH2_ZETA = 5e-5, 0.0
 
 #: Hours the thesis's Matlab program took for one Chapter 3 crossing at each time step (Section 3.4.3.1, Fig. 3.10).
 THESIS_HOURS = {1e-3: 0.5, 1e-4: 3.0, 1e-5: 22.0}
