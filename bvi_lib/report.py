@@ -23,6 +23,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 from pathlib import Path
 
 import numpy as np
@@ -100,10 +101,15 @@ def compare(source: str, item: str, thesis: float, reproduced: float,
     return entry
 
 
+#: Sources that name a thesis number ("Table 2.2", "Fig. 3.6", "Eq. (2.21)", "Section 2.5"); other
+#: sources (e.g. "Identification") are checks beyond the thesis, counted apart in the headline.
+THESIS_SOURCE = re.compile(r"^(Table|Fig\.|Eq\.|Section) ")
+
+
 def miss_reason(item: dict) -> str:
     """The one-sentence explanation of a missed item: its ``reason``, else the
-    first clause of its ``note`` (up to the first ``;`` or ``. `` outside
-    brackets), else ``"no reason recorded"``."""
+    first clause of its ``note`` (up to the first ``;``, or ``. `` before a
+    capital letter, outside brackets), else ``"no reason recorded"``."""
     if item.get("reason"):
         return item["reason"]
     note, depth = item.get("note", ""), 0
@@ -112,22 +118,32 @@ def miss_reason(item: dict) -> str:
             depth += 1
         elif ch in ")]":
             depth -= 1
-        if depth == 0 and (ch == ";" or (ch == "." and note[i + 1:i + 2] in (" ", ""))):
+        end = ch == "." and note[i + 1:i + 2] == " " and note[i + 2:i + 3].isupper()
+        if depth == 0 and (ch == ";" or end):
             return note[:i].strip()
-    return note.strip() or "no reason recorded"
+    return note.strip().rstrip(".") or "no reason recorded"
 
 
 def headline(items: list) -> list:
-    """The report's first lines: ``x/N within`` and each remaining miss's reason,
-    grouped by source and reason (markdown lines)."""
-    n_in = sum(it["within"] for it in items)
-    lines = [f"**{n_in}/{len(items)} within** ({n_in} of {len(items)} thesis numbers reproduced within tolerance).", ""]
+    """The report's first lines: ``x/N within`` over the thesis's numbers
+    (:data:`THESIS_SOURCE`; other checks counted apart) and each remaining
+    miss's reason, grouped by source and reason (markdown lines)."""
+    thesis = [it for it in items if THESIS_SOURCE.match(it["source"])]
+    other = [it for it in items if not THESIS_SOURCE.match(it["source"])]
+    n_in = sum(it["within"] for it in thesis)
+    lines = [f"**{n_in}/{len(thesis)} within** ({n_in} of {len(thesis)} thesis numbers reproduced within tolerance)."]
+    if other:
+        k = sum(it["within"] for it in other)
+        lines[0] += (f" Checks beyond the thesis ({', '.join(dict.fromkeys(it['source'] for it in other))}): "
+                     f"{k}/{len(other)} within.")
+    lines.append("")
     groups = {}
     for it in items:
         if not it["within"]:
             groups.setdefault((it["source"], miss_reason(it)), []).append(it)
     if groups:
-        lines += [f"The {len(items) - n_in} misses, each explained:", ""]
+        n_miss = sum(len(g) for g in groups.values())
+        lines += [f"The {n_miss} misses, each explained:", ""]
         for (source, why), its in groups.items():
             lines.append(f"- {source}, {len(its)} {'cell' if len(its) == 1 else 'cells'}: {why}.")
         lines.append("")

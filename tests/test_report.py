@@ -47,16 +47,20 @@ def test_headline_explains_every_miss_once_per_reason(tmp_path):
              bvi.compare("Table 4.3", "b", 1.0, 2.0, 0.1, quiet=True, note="cell note b", reason="the road moves it"),
              bvi.compare("Table 4.3", "c", 1.0, 2.0, 0.1, quiet=True, note="cell note c", reason="the road moves it"),
              bvi.compare("Table 2.2", "d", 1.0, 2.0, 0.1, quiet=True, note="another beam (EI 2.7 %; m); more detail"),
-             bvi.compare("Table 2.2", "e", 1.0, 2.0, 0.1, quiet=True)]
+             bvi.compare("Table 2.2", "e", 1.0, 2.0, 0.1, quiet=True),
+             bvi.compare("Table 2.2", "f", 1.0, 2.0, 0.1, quiet=True, note="Ref. [19]'s beam. Other detail"),
+             bvi.compare("Identification", "g", 1.0, 1.0, 0.1, quiet=True)]
     assert "reason" not in items[0] and items[1]["reason"] == "the road moves it"
     from bvi_lib.report import headline, miss_reason
     assert miss_reason(items[3]) == "another beam (EI 2.7 %; m)"
     assert miss_reason(items[4]) == "no reason recorded"
+    assert miss_reason(items[5]) == "Ref. [19]'s beam"               # "Ref." does not end the sentence
     lines = headline(items)
-    assert lines[0].startswith("**1/5 within**")
+    assert lines[0].startswith("**1/6 within**")                      # thesis numbers only
+    assert "Checks beyond the thesis (Identification): 1/1 within." in lines[0]
     assert "- Table 4.3, 2 cells: the road moves it." in lines
     assert "- Table 2.2, 1 cell: another beam (EI 2.7 %; m)." in lines
     _, m = write_report(items, tmp_path)
-    assert "1 of 5" in m.read_text() and "4 misses, each explained" in m.read_text()
+    assert "1 of 6" in m.read_text() and "5 misses, each explained" in m.read_text()
     with pytest.raises(TypeError, match="reason"):
         bvi.compare("T", "x", 1.0, 1.0, 0.1, reason=3)
