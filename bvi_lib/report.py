@@ -12,12 +12,18 @@ reproduction command gathers those files into ``output/report.json`` and
 ``output/report.md``.
 
 ``tolerance`` is relative: ``within = |reproduced - thesis| <= tolerance |thesis|``.
+
+The report's headline counts the items within and explains every remaining
+miss in one sentence per group: an item's ``reason`` (one sentence shared
+by the misses of one cause, given to :func:`compare`), or, without one, the
+first clause of its ``note`` (:func:`miss_reason`).
 """
 from __future__ import annotations
 
 import json
 import math
 import os
+import re
 from pathlib import Path
 
 import numpy as np
@@ -35,7 +41,7 @@ def verdict(ok) -> str:
 
 
 def compare(source: str, item: str, thesis: float, reproduced: float,
-            tolerance: float, note: str = "", quiet: bool = False, seeds=None) -> dict:
+            tolerance: float, note: str = "", quiet: bool = False, seeds=None, reason: str = "") -> dict:
     """Compare one thesis number with its reproduction and record it.
 
     Parameters
@@ -53,13 +59,17 @@ def compare(source: str, item: str, thesis: float, reproduced: float,
         Do not print.
     seeds : sequence of int, optional
         The random seeds behind a Monte Carlo number (recorded in the item).
+    reason : str
+        One sentence explaining why the item misses, shared by the misses of
+        one cause: the report's headline groups the misses by it (recorded
+        only when given).
 
     Returns
     -------
     dict with keys source, item, thesis, reproduced, tolerance, within,
     rel_error, note (and seeds, when given).
     """
-    for name, v in (("source", source), ("item", item), ("note", note)):
+    for name, v in (("source", source), ("item", item), ("note", note), ("reason", reason)):
         if not isinstance(v, str):
             raise TypeError(f"{name} must be a str, got {type(v).__name__} {v!r:.40}")
     thesis = check_real("thesis", thesis)
@@ -78,6 +88,8 @@ def compare(source: str, item: str, thesis: float, reproduced: float,
              "tolerance": tolerance, "within": bool(within), "rel_error": rel, "note": note}
     if seeds is not None:
         entry["seeds"] = [check_int("seeds[]", s, 0) for s in seeds]
+    if reason:
+        entry["reason"] = reason
     path = os.environ.get(REPORT_ENV)
     if path:
         with open(path, "a", encoding="utf-8") as fh:
@@ -89,15 +101,62 @@ def compare(source: str, item: str, thesis: float, reproduced: float,
     return entry
 
 
+#: Sources that name a thesis number ("Table 2.2", "Fig. 3.6", "Eq. (2.21)", "Section 2.5"); other
+#: sources (e.g. "Identification") are checks beyond the thesis, counted apart in the headline.
+THESIS_SOURCE = re.compile(r"^(Table|Fig\.|Eq\.|Section) ")
+
+
+def miss_reason(item: dict) -> str:
+    """The one-sentence explanation of a missed item: its ``reason``, else the
+    first clause of its ``note`` (up to the first ``;``, or ``. `` before a
+    capital letter, outside brackets), else ``"no reason recorded"``."""
+    if item.get("reason"):
+        return item["reason"]
+    note, depth = item.get("note", ""), 0
+    for i, ch in enumerate(note):
+        if ch in "([":
+            depth += 1
+        elif ch in ")]":
+            depth -= 1
+        end = ch == "." and note[i + 1:i + 2] == " " and note[i + 2:i + 3].isupper()
+        if depth == 0 and (ch == ";" or end):
+            return note[:i].strip()
+    return note.strip().rstrip(".") or "no reason recorded"
+
+
+def headline(items: list) -> list:
+    """The report's first lines: ``x/N within`` over the thesis's numbers
+    (:data:`THESIS_SOURCE`; other checks counted apart) and each remaining
+    miss's reason, grouped by source and reason (markdown lines)."""
+    thesis = [it for it in items if THESIS_SOURCE.match(it["source"])]
+    other = [it for it in items if not THESIS_SOURCE.match(it["source"])]
+    n_in = sum(it["within"] for it in thesis)
+    lines = [f"**{n_in}/{len(thesis)} within** ({n_in} of {len(thesis)} thesis numbers reproduced within tolerance)."]
+    if other:
+        k = sum(it["within"] for it in other)
+        lines[0] += (f" Checks beyond the thesis ({', '.join(dict.fromkeys(it['source'] for it in other))}): "
+                     f"{k}/{len(other)} within.")
+    lines.append("")
+    groups = {}
+    for it in items:
+        if not it["within"]:
+            groups.setdefault((it["source"], miss_reason(it)), []).append(it)
+    if groups:
+        n_miss = sum(len(g) for g in groups.values())
+        lines += [f"The {n_miss} misses, each explained:", ""]
+        for (source, why), its in groups.items():
+            lines.append(f"- {source}, {len(its)} {'cell' if len(its) == 1 else 'cells'}: {why}.")
+        lines.append("")
+    return lines
+
+
 def write_report(items: list, out_dir) -> tuple:
     """Write ``report.json`` and ``report.md`` into `out_dir`; return the paths."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     jpath, mpath = out / "report.json", out / "report.md"
     jpath.write_text(json.dumps({"items": items}, indent=1), encoding="utf-8")
-    n_in = sum(it["within"] for it in items)
-    lines = ["# Reproduction report", "",
-             f"{n_in} of {len(items)} thesis numbers reproduced within tolerance.", ""]
+    lines = ["# Reproduction report", "", *headline(items)]
     by_source = {}
     for it in items:
         by_source.setdefault(it["source"], []).append(it)
