@@ -18,6 +18,9 @@ def main(argv=None) -> int:
     rep.add_argument("-j", "--jobs", type=int, default=1,
                      help="notebooks run at once, each in its own process (default 1; sweeps inside then "
                           "run serially unless BVI_DASK_SCHEDULER names a cluster)")
+    rep.add_argument("--lock-timeout", type=float, default=None,
+                     help="seconds to wait while another run uses the same --output (default: $BVI_LOCK_TIMEOUT "
+                          "or 3600; 0: fail at once, exit code 3)")
     sub.add_parser("bench", help="print timing figures of the core computations and of sweeps")
     args = parser.parse_args(argv)
     # each command imports only what it runs (bench needs no papermill, reproduce no numba warm-up)
@@ -25,7 +28,7 @@ def main(argv=None) -> int:
         from .reproduce import reproduce
 
         return reproduce(out_dir=args.output, only=args.only, timeout=args.cell_timeout, in_place=args.in_place,
-                         n_jobs=args.jobs)
+                         n_jobs=args.jobs, wait_for_lock=args.lock_timeout)
     from .bench import main as bench
 
     return bench()

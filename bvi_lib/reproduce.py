@@ -30,6 +30,18 @@ both).  The kernels then run their sweeps serially
 cluster on the same cores -- unless ``BVI_DASK_SCHEDULER`` already names a
 cluster.  With ``-j 1`` (the default) a long sweep inside a notebook uses
 every core through :mod:`bvi_lib.cluster`.
+
+One run per output folder
+-------------------------
+A run holds the lock of its output folder (:func:`bvi_lib.lock.folder_lock`,
+the file ``<output>/.lock`` naming its pid, host and start time) from the
+moment it clears the report items until the report and web pages are
+written.  A second run on the same folder prints who holds it and waits
+(``--lock-timeout`` or ``BVI_LOCK_TIMEOUT``, default 3600 s), then runs;
+after the timeout it exits with code 3 and names the holder.  A holder
+that died (even by SIGKILL) releases the lock with its process; its file
+is replaced and reported as stale.  So concurrent runs serialise, and the
+report never holds a notebook's items twice.
 """
 from __future__ import annotations
 
@@ -48,6 +60,7 @@ import papermill as pm
 from nbclient.exceptions import CellTimeoutError, DeadKernelError
 
 from . import cluster
+from .lock import LockTimeout, folder_lock
 from .panels import PANELS_ENV
 from .report import REPORT_ENV, write_report
 from .webpages import write_site
@@ -58,6 +71,9 @@ ROOT = Path(__file__).resolve().parent.parent
 CELL_TIMEOUT = 900.0
 TIMEOUT_ENV = "BVI_CELL_TIMEOUT"
 START_TIMEOUT_ENV = "BVI_KERNEL_START_TIMEOUT"
+#: Default wait (s) for another run holding the same output folder.
+LOCK_TIMEOUT = 3600.0
+LOCK_TIMEOUT_ENV = "BVI_LOCK_TIMEOUT"
 
 _WIDGET_MIME = ("application/vnd.jupyter.widget-view+json", "application/vnd.jupyter.widget-state+json")
 
@@ -109,6 +125,13 @@ def start_timeout() -> float:
     if t == 0:
         raise ValueError(f"{START_TIMEOUT_ENV} must be > 0 s, got 0")
     return t
+
+
+def lock_timeout(value=None) -> float:
+    """Seconds to wait for another run on the same output folder (`value`, ``BVI_LOCK_TIMEOUT`` or 3600; 0: do not wait)."""
+    if value is None:
+        value = os.environ.get(LOCK_TIMEOUT_ENV, LOCK_TIMEOUT)
+    return _seconds(f"lock timeout ({LOCK_TIMEOUT_ENV} or --lock-timeout; 0: do not wait)", value)
 
 
 def _running_cell(out_nb: Path) -> str:
@@ -224,7 +247,7 @@ def _run_concurrently(jobs, n_jobs, timeout, done):
 
 
 def reproduce(notebook_dir=None, out_dir=None, only=None, parameters=None, timeout=None,
-              in_place: bool = False, n_jobs: int = 1) -> int:
+              in_place: bool = False, n_jobs: int = 1, wait_for_lock=None) -> int:
     """Run the notebooks; return the process exit code (0 = all ran).
 
     Parameters
@@ -243,13 +266,28 @@ def reproduce(notebook_dir=None, out_dir=None, only=None, parameters=None, timeo
         refresh the stored outputs that nbval compares).
     n_jobs : int
         Notebooks run at once (module docstring, "Concurrency"); default 1.
+    wait_for_lock : float, optional
+        Seconds to wait while another run holds the output folder (module docstring, "One run per
+        output folder"); default ``BVI_LOCK_TIMEOUT`` or 3600, 0: fail at once.  Exit code 3 when
+        it is still held then.
     """
     if not isinstance(n_jobs, int) or isinstance(n_jobs, bool) or n_jobs < 1:
         raise ValueError(f"n_jobs (-j) must be an int >= 1, got {n_jobs!r}")
 
     timeout = cell_timeout(timeout)
+    wait = lock_timeout(wait_for_lock)
     nb_dir = Path(notebook_dir or ROOT / "notebooks").resolve()
     out = Path(out_dir or ROOT / "output").resolve()
+    try:
+        with folder_lock(out, timeout=wait, what="output folder"):
+            return _run_locked(nb_dir, out, out_dir, only, parameters, timeout, in_place, n_jobs)
+    except LockTimeout as exc:
+        print(f"reproduce: {exc} (--output DIR), or raise --lock-timeout / {LOCK_TIMEOUT_ENV}.", file=sys.stderr)
+        return 3
+
+
+def _run_locked(nb_dir: Path, out: Path, out_dir, only, parameters, timeout, in_place, n_jobs) -> int:
+    """:func:`reproduce` once it holds the output folder's lock."""
     (out / "notebooks").mkdir(parents=True, exist_ok=True)
     items_dir = out / "report_items"
     items_dir.mkdir(parents=True, exist_ok=True)

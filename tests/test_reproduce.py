@@ -155,3 +155,110 @@ def test_concurrent_notebooks_give_the_serial_report(tmp_path, capsys, monkeypat
     assert [(i["source"], i["within"]) for i in reports[0]] == [("Table 2.2", True), ("Table 3.1", False)]
     with pytest.raises(ValueError, match="n_jobs"):
         reproduce(notebook_dir=nb_dir, n_jobs=0)
+
+
+def _reproduce_process(nb_dir, out, stderr_path, *args):
+    """``reproduce(nb_dir, out)`` in a process of its own (the tree under test on its PYTHONPATH)."""
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = str(Path(__file__).resolve().parent.parent)
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([root] + [p for p in [os.environ.get("PYTHONPATH")] if p]))
+    code = ("import sys; from bvi_lib.reproduce import reproduce; "
+            f"sys.exit(reproduce(notebook_dir={str(nb_dir)!r}, out_dir={str(out)!r}, timeout=300{''.join(args)}))")
+    return subprocess.Popen([sys.executable, "-c", code], env=env, stdout=subprocess.DEVNULL,
+                            stderr=open(stderr_path, "w"))
+
+
+def _wait_for(predicate, what, timeout=120.0):
+    import time
+
+    t0 = time.monotonic()
+    while not predicate():
+        assert time.monotonic() - t0 < timeout, f"timed out after {timeout:g} s waiting for {what}"
+        time.sleep(0.1)
+
+
+def test_two_runs_on_one_output_serialise_and_report_each_item_once(tmp_path):
+    """Issue 21.1: two ``reproduce`` processes on one --output.  Before the lock both exited 0 and
+    report.json held every item twice.  Now the second waits for the first (it says who holds the
+    folder), the notebooks' executions do not overlap, and the report holds the item once.
+    Deterministic: the first run's notebook blocks until the test has seen the second one waiting."""
+    nb_dir, out = tmp_path / "nb", tmp_path / "out"
+    nb_dir.mkdir()
+    release, spans = tmp_path / "release", tmp_path / "spans.txt"
+    _write(nb_dir / "01-ok.ipynb", [
+        "import time, pathlib\nt0 = time.time()\n"
+        f"while not pathlib.Path({str(release)!r}).exists():\n"
+        "    assert time.time() - t0 < 120, 'never released'\n    time.sleep(0.05)",
+        "import bvi_lib as bvi\nbvi.compare('Table 2.2', 'mode 1 [Hz]', 6.10, 6.0965, 0.001)",
+        f"with open({str(spans)!r}, 'a') as f:\n    f.write(f'{{t0}} {{time.time()}}\\n')"])
+    first = _reproduce_process(nb_dir, out, tmp_path / "first.err")
+    try:
+        _wait_for(lambda: f'"pid": {first.pid}' in ((out / ".lock").read_text() if (out / ".lock").exists() else ""),
+                  "the first run to take the lock")
+        second = _reproduce_process(nb_dir, out, tmp_path / "second.err")
+        try:
+            _wait_for(lambda: "in use by" in (tmp_path / "second.err").read_text(), "the second run to wait")
+            release.write_text("go")
+            assert first.wait(timeout=300) == 0, (tmp_path / "first.err").read_text()
+            assert second.wait(timeout=300) == 0, (tmp_path / "second.err").read_text()
+        finally:
+            second.kill()
+            second.wait(timeout=30)
+    finally:
+        first.kill()
+        first.wait(timeout=30)
+    err = (tmp_path / "second.err").read_text()
+    assert f"pid {first.pid} on host" in err and "started 20" in err and "is free: running" in err
+    (a0, a1), (b0, b1) = sorted(tuple(map(float, ln.split())) for ln in spans.read_text().splitlines())
+    assert a1 <= b0, "the two runs executed their notebooks at the same time"
+    items = json.loads((out / "report.json").read_text())["items"]
+    assert [(i["source"], i["item"]) for i in items] == [("Table 2.2", "mode 1 [Hz]")]
+    assert not (out / ".lock").exists()
+
+
+def test_a_held_output_times_out_naming_its_holder(tmp_path, capsys):
+    """A run that cannot get the folder within --lock-timeout exits 3, names the holder (pid, host,
+    start time) and touches nothing; the timeout is validated."""
+    import os
+    import socket
+
+    from bvi_lib.lock import folder_lock
+
+    nb_dir, out = tmp_path / "nb", tmp_path / "out"
+    nb_dir.mkdir()
+    _write(nb_dir / "01-ok.ipynb", ["x = 1"])
+    with folder_lock(out):
+        assert reproduce(notebook_dir=nb_dir, out_dir=out, wait_for_lock=0.3) == 3
+    err = capsys.readouterr().err
+    assert f"pid {os.getpid()} on host {socket.gethostname()}, started 20" in err
+    assert "still held after 0.3 s" in err and "--lock-timeout" in err
+    assert not (out / "notebooks").exists() and not (out / "report.json").exists()
+    for bad in (-1, "soon", float("nan")):
+        with pytest.raises(ValueError, match="lock timeout"):
+            reproduce(notebook_dir=nb_dir, out_dir=out, wait_for_lock=bad)
+
+
+def test_a_stale_lock_of_a_dead_run_is_replaced(tmp_path, capsys):
+    """A lock file left by a run that died (its pid is gone) does not block: it is replaced, said so,
+    and removed at the end."""
+    import socket
+    import subprocess
+    import sys
+
+    nb_dir, out = tmp_path / "nb", tmp_path / "out"
+    nb_dir.mkdir()
+    out.mkdir()
+    _write(nb_dir / "01-ok.ipynb", ["x = 1"])
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait(timeout=60)
+    (out / ".lock").write_text(json.dumps({"pid": dead.pid, "host": socket.gethostname(),
+                                           "started": "2026-01-01T00:00:00Z", "command": "reproduce"}))
+    assert reproduce(notebook_dir=nb_dir, out_dir=out, wait_for_lock=0) == 0
+    err = capsys.readouterr().err
+    assert f"replaced a stale lock of the output folder {out} left by pid {dead.pid}" in err
+    assert "that process is gone" in err
+    assert not (out / ".lock").exists()
