@@ -6,17 +6,33 @@ from scipy.signal import welch
 import bvi_lib as bvi
 
 
-@pytest.mark.parametrize("amplitude, factor", [("thesis", 2.0), ("iso", 1.0)])
-def test_psd_matches_class_level(amplitude, factor):
-    """Welch estimate over 0.02-0.8 cycle/m against factor * G_d(n) (the thesis's
-    sqrt(4 G dn) amplitudes give twice the ISO level): mean log-ratio within 5 %."""
-    r = bvi.RoadProfile("B", length=2000.0, seed=7, spacing=0.5, taper=0.0, amplitude=amplitude)
+def iso8608_psd(n, gd_n0):
+    """ISO 8608's displacement PSD written out, independently of bvi_lib: G_d(n) = G_d(n0) (n/n0)^-2
+    with n0 = 0.1 cycle/m and waviness w = 2 (ISO 8608:2016, Eq. (1) with Table 1's w)."""
+    return gd_n0 * (np.asarray(n) / 0.1) ** -2.0
+
+
+#: ISO 8608 Table 2, geometric mean of G_d(n0) per class (m^3), n0 = 0.1 cycle/m.
+ISO_GD_N0 = {"A": 16e-6, "B": 64e-6, "C": 256e-6}
+
+
+@pytest.mark.parametrize("amplitude, factor, road_class", [("thesis", 2.0, "B"), ("iso", 1.0, "B"),
+                                                            ("thesis", 2.0, "A"), ("iso", 1.0, "C")])
+def test_psd_matches_iso8608_law(amplitude, factor, road_class):
+    """Welch estimate over 0.02-0.8 cycle/m of a 2 km profile against factor * ISO 8608's law written
+    out in the test (the thesis's sqrt(4 G dn) amplitudes give twice the ISO level): mean log-ratio
+    within 5 %, and the log-log slope of the estimate -2 within 0.1 (a flipped or wrong exponent,
+    or a wrong class level, fails; issue 21.6: dividing by the code's own psd could not)."""
+    r = bvi.RoadProfile(road_class, length=2000.0, seed=7, spacing=0.5, taper=0.0, amplitude=amplitude)
     dx = 0.25
     x = np.arange(0, 2000.0, dx)
     n, S = welch(r(x), fs=1 / dx, nperseg=2048)
     band = (n > 0.02) & (n < 0.8)
-    ratio = S[band] / (factor * r.psd(n[band]))
+    ratio = S[band] / (factor * iso8608_psd(n[band], ISO_GD_N0[road_class]))
     assert np.exp(np.mean(np.log(ratio))) == pytest.approx(1.0, rel=0.05)
+    slope = np.polyfit(np.log(n[band]), np.log(S[band]), 1)[0]
+    assert slope == pytest.approx(-2.0, abs=0.1)
+    np.testing.assert_allclose(r.psd(n[band]), iso8608_psd(n[band], ISO_GD_N0[road_class]), rtol=1e-12)
 
 
 def test_class_scaling_identity_and_taper():

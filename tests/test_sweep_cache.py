@@ -130,6 +130,48 @@ def test_tree_fingerprint_follows_sources_and_data(tmp_path):
     assert len(fp) == 64 and int(fp, 16) >= 0
 
 
+def _fingerprint_of_copy(root):
+    """``code_fingerprint()`` of the cache module in the copy `root` (its own bvi_lib/ and data/): the
+    module is loaded from the copy's file, so it hashes the folders it finds next to itself."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("bvi_cache_copy", root / "bvi_lib" / "cache.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod.code_fingerprint()
+
+
+def test_code_fingerprint_follows_the_real_data_and_sources(tmp_path):
+    """Issue 21.6 (a planted bug escaped: a code fingerprint that ignores data/): on a copy of this
+    tree's bvi_lib/ and data/, the fingerprint the cache actually keys on changes when a thesis
+    table in data/ changes by one digit, when a bvi_lib source changes, and when a data file is
+    added; restoring the files restores it (it is a function of the content, not of the time)."""
+    import shutil
+    from pathlib import Path
+
+    src = Path(cache.__file__).resolve().parent.parent
+    shutil.copytree(src / "bvi_lib", tmp_path / "bvi_lib", ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copytree(src / "data", tmp_path / "data")
+    base = _fingerprint_of_copy(tmp_path)
+    assert base == cache.code_fingerprint()            # the copy is the tree under test
+    table = tmp_path / "data" / "table_2_2_frequencies.csv"
+    text = table.read_text()
+    digit = next(i for i, ch in enumerate(text) if ch.isdigit() and i > text.index("\n"))
+    table.write_text(text[:digit] + str((int(text[digit]) + 1) % 10) + text[digit + 1:])
+    data_changed = _fingerprint_of_copy(tmp_path)
+    table.write_text(text)
+    source = tmp_path / "bvi_lib" / "vehicles.py"
+    code = source.read_text()
+    source.write_text(code + "\n# a comment is a change too\n")
+    source_changed = _fingerprint_of_copy(tmp_path)
+    source.write_text(code)
+    (tmp_path / "data" / "new_table.csv").write_text("a\n1\n")
+    data_added = _fingerprint_of_copy(tmp_path)
+    (tmp_path / "data" / "new_table.csv").unlink()
+    assert len({base, data_changed, source_changed, data_added}) == 4
+    assert _fingerprint_of_copy(tmp_path) == base
+
+
 def test_path_without_suffix_hits(tmp_path):
     compute = Counter()
     bvi.cached(tmp_path / "sweep", {"n": 3}, compute)
