@@ -33,3 +33,12 @@ def test_single_span_functions_are_the_exact_modes():
 def test_rejects_zero_functions():
     with pytest.raises(ValueError, match="admissible functions"):
         admissible_functions(0, [0, 1], np.array([0.5]), 1.0)
+
+
+def test_one_function_is_allowed_and_is_the_corrected_half_sine():
+    """n = 1 is the smallest legal basis (mutation testing: `n < 1` -> `n <= 1` survived): on two
+    equal spans the one function is sin(pi xi) - sin(pi/2) 4 xi (1 - xi), zero at the three supports."""
+    xi = np.linspace(0, 1, 21)
+    phi, _, _ = admissible_functions(1, [0, 0.5, 1], xi, 36.0)
+    assert phi.shape == (1, 21)
+    np.testing.assert_allclose(phi[0], np.sin(np.pi * xi) - 4 * xi * (1 - xi), atol=1e-15)

@@ -1,5 +1,7 @@
 """The live panels in a real browser: Voilà serves the dashboard, JupyterLab runs notebook 00;
 headless Chromium moves the prestress and speed controls of every panel (tools/browser_panels.py).
+Both serve a temporary copy of notebooks/ and the screenshots go to tmp_path: the test never writes
+the repository (JupyterLab's autosave once stripped notebook 00's stored outputs, issue 21.3).
 
 Checked: every move redraws its panel's image, no page error, console error, failed request
 or "model not found"/"redraw failed" text, the seed control is disabled on the smooth road,
@@ -19,13 +21,19 @@ sys.path.insert(0, str(ROOT / "tools"))
 import browser_panels  # noqa: E402
 
 
+def _notebook_bytes():
+    return {p.name: p.read_bytes() for p in sorted((ROOT / "notebooks").glob("*.ipynb"))}
+
+
 def test_panels_in_a_real_browser(tmp_path, capsys):
     if not Path(browser_panels.CHROMIUM).exists():
         if os.environ.get("CI"):
             pytest.fail(f"CI must provide {browser_panels.CHROMIUM} (apt-get install chromium), see .ci/run")
         pytest.skip(f"no {browser_panels.CHROMIUM}: apt-get install chromium to run the browser test")
-    out = ROOT / "output" / "browser"
+    out = tmp_path / "browser"
+    before = _notebook_bytes()
     results = browser_panels.run(out)
+    assert _notebook_bytes() == before, "the browser test changed notebooks/"
     with capsys.disabled():
         print()
         for m in results:

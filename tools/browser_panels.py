@@ -7,7 +7,11 @@ before/after figures and screenshots::
 
 What it does
 ------------
-- starts Voilà on ``notebooks/dashboard.ipynb`` and JupyterLab on
+- copies ``notebooks/`` into a temporary folder and serves that copy, never
+  the repository (JupyterLab's autosave once stripped stored outputs that
+  nbval compares; the notebooks' ``../output`` then lies in the copy too);
+  the servers' kernels import the ``bvi_lib`` of this tree (``PYTHONPATH``);
+- starts Voilà on the copy's ``dashboard.ipynb`` and JupyterLab on
   127.0.0.1 (free ports, token-less, no browser), each as its own process
   group, and stops both by their own process ids whatever happens;
 - opens the pages in Chromium (``/usr/bin/chromium``: Playwright's own
@@ -27,10 +31,12 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shutil
 import signal
 import socket
 import subprocess
 import sys
+import tempfile
 import time
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -70,11 +76,11 @@ def free_port() -> int:
 
 
 @contextmanager
-def server(cmd: list, port: int, env: dict, log: Path, timeout: float = 90.0):
-    """Run `cmd` in its own process group until the port answers; always stopped by its pid."""
+def server(cmd: list, port: int, env: dict, log: Path, timeout: float = 90.0, cwd=ROOT):
+    """Run `cmd` in `cwd`, in its own process group, until the port answers; always stopped by its pid."""
     log.parent.mkdir(parents=True, exist_ok=True)
     fh = open(log, "w")
-    proc = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=fh, stderr=subprocess.STDOUT, start_new_session=True)
+    proc = subprocess.Popen(cmd, cwd=cwd, env=env, stdout=fh, stderr=subprocess.STDOUT, start_new_session=True)
     try:
         t0 = time.monotonic()
         while True:
@@ -228,7 +234,11 @@ def measure_lab(browser, port: int, notebook: str, out: Path, plan, timeout_s: f
     if not page.evaluate("() => !!window.jupyterapp"):
         page.get_by_role("menuitem", name="Run").click()
         page.get_by_text("Run All Cells", exact=True).click()
-    page.wait_for_function(f"() => document.querySelectorAll('{IMAGES}').length >= 1", timeout=timeout_s * 1000)
+    try:
+        page.wait_for_function(f"() => document.querySelectorAll('{IMAGES}').length >= 1", timeout=timeout_s * 1000)
+    except Exception:
+        page.screenshot(path=str(out / "lab_no_panel.png"), full_page=True)     # what the page showed instead
+        raise
     m.first_render_s = time.monotonic() - t0
     page.evaluate(_OBSERVE_JS)
     page.locator(IMAGES).first.scroll_into_view_if_needed()
@@ -244,32 +254,45 @@ def measure_lab(browser, port: int, notebook: str, out: Path, plan, timeout_s: f
     return m
 
 
+def copy_notebooks(dest: Path) -> Path:
+    """Copy the repository's ``notebooks/`` (stored outputs included) to ``dest/notebooks``; returns `dest`."""
+    shutil.copytree(ROOT / "notebooks", dest / "notebooks", ignore=shutil.ignore_patterns(".ipynb_checkpoints"))
+    return dest
+
+
 def run(out: Path, pythonpath: str | None = None, lab_notebook: str | None = "notebooks/00-getting-started.ipynb",
         lab_plan=((0, "prestress %", [50, 140]), (0, "speed m/s", [30.0, 5.0]))) -> list:
+    """Measure the Voilà dashboard and (unless `lab_notebook` is None) a notebook in JupyterLab, both served
+    from a temporary copy of ``notebooks/``; screenshots and server logs go to `out`."""
+    out.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix="bvi-browser-") as work:
+        return _run(out, copy_notebooks(Path(work)), pythonpath, lab_notebook, lab_plan)
+
+
+def _run(out: Path, work: Path, pythonpath, lab_notebook, lab_plan) -> list:
     from playwright.sync_api import sync_playwright
 
-    out.mkdir(parents=True, exist_ok=True)
     env = dict(os.environ, BVI_QUIET="1", PYTHONUNBUFFERED="1")
     env.pop("BVI_PANELS", None)                                  # live panels
-    if pythonpath:
-        env["PYTHONPATH"] = pythonpath
+    # the kernels run in the copy: point them at this tree's bvi_lib (or the one asked for)
+    env["PYTHONPATH"] = pythonpath or os.pathsep.join([str(ROOT)] + [p for p in [os.environ.get("PYTHONPATH")] if p])
     results = []
     vport, lport = free_port(), free_port()
     voila = [sys.executable, "-m", "voila", "notebooks/dashboard.ipynb", "--no-browser", f"--port={vport}",
              "--Voila.ip=127.0.0.1", "--show_tracebacks=True"]
     lab = [sys.executable, "-m", "jupyterlab", "--no-browser", f"--port={lport}", "--ip=127.0.0.1",
            "--ServerApp.token=", "--ServerApp.password=", "--ServerApp.disable_check_xsrf=True",
-           f"--ServerApp.root_dir={ROOT}", "--allow-root", "--LabApp.news_url=",
+           f"--ServerApp.root_dir={work}", "--allow-root", "--LabApp.news_url=",
            "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate"]
     lab_env = dict(env, JUPYTERLAB_WORKSPACES_DIR=str(out / "lab-workspaces"),      # a workspace of its own
                    JUPYTER_CONFIG_DIR=str(out / "jupyter-config"))                     # no user settings or news
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox", "--disable-dev-shm-usage"])
         try:
-            with server(voila, vport, env, out / "voila.log"):
+            with server(voila, vport, env, out / "voila.log", cwd=work):
                 results.append(measure_voila(browser, vport, out))
             if lab_notebook:
-                with server(lab, lport, lab_env, out / "lab.log"):
+                with server(lab, lport, lab_env, out / "lab.log", cwd=work):
                     results.append(measure_lab(browser, lport, lab_notebook, out, lab_plan))
         finally:
             browser.close()

@@ -1,0 +1,157 @@
+"""Opt-in mutation testing of the physics core with mutmut (issue 21.6).
+
+Plants small bugs (mutants: ``<`` for ``<=``, ``+`` for ``-``, a changed constant, a dropped
+argument, ...) in one module at a time and runs that module's tests against each; a mutant that
+no test notices *survives* and points at an untested line (or is equivalent: a change that
+cannot alter any result, argued in the closing note of the issue).
+
+    python3 tools/mutate.py bridge road --budget 300          # 5 min of mutants per module
+    python3 tools/mutate.py statics --tests tests/test_statics.py tests/test_modal.py
+    python3 tools/mutate.py --list                             # the modules and their default tests
+
+What it does
+------------
+- copies ``bvi_lib/``, ``tests/``, ``data/``, ``conftest.py`` and ``pyproject.toml`` into a
+  temporary folder (never the repository: mutmut writes its ``mutants/`` next to the sources),
+  with a ``[tool.mutmut]`` section that mutates only the chosen module and runs only its tests
+  (unit tests; nbval is off there);
+- runs ``mutmut run`` with one child process (the machine is shared) for at most ``--budget``
+  seconds per module, then stops it by its own process group and reads ``mutmut results``:
+  mutants not run within the budget are reported as such, never as killed;
+- prints each survivor with its diff (``mutmut show``) and writes them to
+  ``<out>/<module>.survivors.txt`` (default ``--out``: a temporary folder, printed).
+
+Functions compiled by numba (``@njit``) are not mutated: mutmut 3 skips decorated
+functions (its trampolines would not compile).  CPU heavy: keep the budget small.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+#: The physics core (identify is being rewritten) and the unit tests that exercise each module.
+CORE = {
+    "bridge": ["tests/test_bridge.py", "tests/test_bad_input.py"],
+    "statics": ["tests/test_statics.py"],
+    "modal": ["tests/test_modal.py"],
+    "fe": ["tests/test_fe.py"],
+    "admissible": ["tests/test_admissible.py"],
+    "newmark": ["tests/test_newmark.py"],
+    "road": ["tests/test_road.py"],
+    "vehicles": ["tests/test_vehicles.py"],
+    "metrics": ["tests/test_metrics.py"],
+}
+
+
+def workspace(dest: Path, module: str, tests: list) -> Path:
+    """A copy of the project in `dest` configured for mutating ``bvi_lib/<module>.py`` only."""
+    for d in ("bvi_lib", "tests", "data"):
+        shutil.copytree(ROOT / d, dest / d, ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copy2(ROOT / "conftest.py", dest / "conftest.py")
+    text = (ROOT / "pyproject.toml").read_text(encoding="utf-8")
+    text = text.replace('testpaths = ["tests", "notebooks"]', 'testpaths = ["tests"]')
+    text = text.replace("--nbval-lax --nbval-current-env ", "")
+    quoted = ", ".join(f'"{t}"' for t in tests)
+    text += ("\n[tool.mutmut]\n"
+             'source_paths = ["bvi_lib/"]\n'
+             f'only_mutate = ["bvi_lib/{module}.py"]\n'
+             'also_copy = ["data/", "conftest.py"]\n'
+             f"pytest_add_cli_args_test_selection = [{quoted}]\n"
+             'pytest_add_cli_args = ["-x", "-q", "-p", "no:randomly"]\n'
+             "use_git_change_detection = false\n")
+    (dest / "pyproject.toml").write_text(text, encoding="utf-8")
+    return dest
+
+
+def _mutmut(*args, cwd: Path, timeout: float = 600.0) -> str:
+    proc = subprocess.run([sys.executable, "-m", "mutmut", *args], cwd=cwd, capture_output=True, text=True,
+                          timeout=timeout, env=_env(cwd))
+    return proc.stdout + proc.stderr
+
+
+def _env(cwd: Path) -> dict:
+    env = dict(os.environ, BVI_QUIET="1", BVI_DASK_SCHEDULER="serial", PYTHONPATH=str(cwd))
+    env.pop("CI", None)
+    return env
+
+
+def run_module(module: str, tests: list, budget: float, out: Path) -> dict:
+    """Mutate one module for at most `budget` s; ``{status: [mutant names]}`` and the survivors' diffs."""
+    with tempfile.TemporaryDirectory(prefix=f"bvi-mutmut-{module}-") as tmp:
+        work = workspace(Path(tmp), module, tests)
+        log = open(out / f"{module}.run.log", "w")
+        proc = subprocess.Popen([sys.executable, "-m", "mutmut", "run", "--max-children", "1"], cwd=work,
+                                env=_env(work), stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+        t0 = time.monotonic()
+        try:
+            proc.wait(timeout=budget)
+            finished = True
+        except subprocess.TimeoutExpired:
+            finished = False
+        finally:
+            if proc.poll() is None:
+                os.killpg(proc.pid, signal.SIGTERM)
+                try:
+                    proc.wait(timeout=30)
+                except subprocess.TimeoutExpired:
+                    os.killpg(proc.pid, signal.SIGKILL)
+                    proc.wait(timeout=30)
+            log.close()
+        seconds = time.monotonic() - t0
+        listing = _mutmut("results", "--all", "true", cwd=work)
+        status = {}
+        for line in listing.splitlines():
+            m = re.match(r"\s*(\S+__mutmut_\d+): (.+)$", line)
+            if m:
+                status.setdefault(m.group(2).strip(), []).append(m.group(1))
+        survivors = status.get("survived", [])
+        diffs = [f"# {name}\n{_mutmut('show', name, cwd=work)}" for name in survivors]
+        (out / f"{module}.survivors.txt").write_text("\n".join(diffs), encoding="utf-8")
+    return {"module": module, "finished": finished, "seconds": seconds, "status": status, "diffs": diffs}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("modules", nargs="*", help=f"modules of the physics core: {', '.join(CORE)}")
+    ap.add_argument("--budget", type=float, default=300.0, help="seconds of mutmut per module (default 300)")
+    ap.add_argument("--tests", nargs="*", help="test files to run instead of the module's default ones")
+    ap.add_argument("--out", default=None, help="folder for the logs and survivors (default: a temporary one)")
+    ap.add_argument("--list", action="store_true", help="list the modules and their default tests")
+    args = ap.parse_args(argv)
+    if args.list or not args.modules:
+        for mod, tests in CORE.items():
+            print(f"{mod:<11} {' '.join(tests)}")
+        return 0
+    unknown = [m for m in args.modules if m not in CORE]
+    if unknown:
+        ap.error(f"not in the physics core: {', '.join(unknown)} (choose from {', '.join(CORE)})")
+    if not args.budget > 0:
+        ap.error(f"--budget must be > 0 s, got {args.budget}")
+    out = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix="bvi-mutmut-"))
+    out = out.resolve()
+    if out == ROOT or ROOT in out.parents:
+        ap.error(f"--out must lie outside the repository {ROOT} (mutation runs never write the tree)")
+    out.mkdir(parents=True, exist_ok=True)
+    for mod in args.modules:
+        r = run_module(mod, args.tests or CORE[mod], args.budget, out)
+        counts = ", ".join(f"{len(v)} {k}" for k, v in sorted(r["status"].items()))
+        print(f"{mod}: {counts or 'no mutants run'} in {r['seconds']:.0f} s"
+              f"{'' if r['finished'] else ' (budget reached: the rest not run)'}")
+        for d in r["diffs"]:
+            print(d)
+    print(f"logs and survivors: {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
