@@ -13,6 +13,7 @@ import bvi_lib as bvi
 from bvi_lib import thesis
 
 
+@pytest.mark.slow
 def test_damped_quarter_car_reaches_the_closed_form_steady_state_on_the_approach():
     """Body displacement z(t) = sum_i a_i |H(w_i)| cos(w_i t + phi_i + arg H(w_i)), w_i = 2 pi n_i v,
     H = (k + i w c)/(k - m w^2 + i w c), once the start transient has decayed (zeta = 0.3, 6 s)."""

@@ -36,6 +36,7 @@ def test_supports_and_segments():
 # Bad input: see tests/test_bad_input.py (one table for the whole public API).
 
 
+@pytest.mark.slow
 def test_prestress_at_buckling_is_rejected():
     """P_cr of two equal continuous spans is pi^2 EI / L^2 (each span buckles
     as a pinned column, the interior support sitting on a node)."""

@@ -25,6 +25,7 @@ def _notebook_bytes():
     return {p.name: p.read_bytes() for p in sorted((ROOT / "notebooks").glob("*.ipynb"))}
 
 
+@pytest.mark.slow
 def test_panels_in_a_real_browser(tmp_path, capsys):
     if not Path(browser_panels.CHROMIUM).exists():
         if os.environ.get("CI"):

@@ -24,6 +24,7 @@ def test_frequency_table_signs_and_euler_load():
     assert t.loc[100, "P/P_cr"] == pytest.approx(8.0e6 / (np.pi**2 * 5.6e9 / 30.0**2), abs=5e-5)   # shown to 4 decimals
 
 
+@pytest.mark.slow
 def test_calibration_bookkeeping_and_cache(tmp_path):
     model = drive_by.base_model("effective")
     lik = identify.synthetic_likelihood(model, SMALL_TABLE, n_sims=16, seed=3, cache_dir=tmp_path)
@@ -37,6 +38,7 @@ def test_calibration_bookkeeping_and_cache(tmp_path):
     assert np.array_equal(again.quantiles, cal.quantiles) and again.prob == cal.prob
 
 
+@pytest.mark.slow
 def test_budget_table_small(tmp_path):
     df = drive_by.budget(tmp_path, hypotheses=("effective",), factors={"passes": (1, 3, 10, 30),
                                                                         "road class": ("A",)},
@@ -51,6 +53,7 @@ def test_budget_table_small(tmp_path):
         drive_by.budget(tmp_path, factors={"colour": ("red",)}, n_truths=2, n_sims=8)
 
 
+@pytest.mark.slow
 def test_information_has_one_value_per_feature():
     model = drive_by.base_model("geometric")
     lik = identify.synthetic_likelihood(model, SMALL_TABLE, n_sims=16, seed=3)
@@ -78,6 +81,7 @@ def test_undamped_quarter_car_peaks_at_its_own_frequency():
         peaks.thesis_peak(9, 10.0, 100.0)
 
 
+@pytest.mark.slow
 def test_identification_panel_draws_four_normalised_posteriors(tmp_path):
     panel = drive_by_panel.identification_panel(tmp_path, n_sims=16)
     data = panel.data(passes=3)
@@ -88,6 +92,7 @@ def test_identification_panel_draws_four_normalised_posteriors(tmp_path):
     assert len(fig.axes) == 2
 
 
+@pytest.mark.slow
 def test_figures_draw_from_results():
     model = drive_by.base_model("effective")
     lik = identify.synthetic_likelihood(model, SMALL_TABLE, n_sims=16, seed=3)

@@ -21,6 +21,7 @@ def _closed_form_f1():
     (ex.check_4_1, 1 + 1.75 * 0.6 * 8.0e6 / 4.14e7, 1.338),     # Eq. (4.17) by hand (1.338 is the 100 % value)
     (ex.check_4_2, np.sqrt(thesis.table_4_2_quarter_car(3).kv / thesis.table_4_2_quarter_car(3).mv) / (2 * np.pi), 3.0),
 ])
+@pytest.mark.slow
 def test_closed_form_checks(check, right, wrong):
     assert check(right).ok and repr(check(right)).startswith("right")
     v = check(wrong)
@@ -28,6 +29,7 @@ def test_closed_form_checks(check, right, wrong):
     assert not check(None).ok and repr(check(None)).startswith("no answer yet. Hint")
 
 
+@pytest.mark.slow
 def test_simulated_checks():
     assert ex.check_2_3(1.0).ok and not ex.check_2_3(0.5).ok          # equal Mo: equal response (within 2 %)
     assert ex.check_3_2("larger").ok and not ex.check_3_2("smaller").ok
@@ -35,6 +37,7 @@ def test_simulated_checks():
         ex.check_3_2("bigger")
 
 
+@pytest.mark.slow
 def test_speed_check_knows_the_grid():
     assert ex.check_2_2(40.0).ok
     assert not ex.check_2_2(25.0).ok and "a larger one exists" in repr(ex.check_2_2(25.0))

@@ -100,6 +100,7 @@ def test_posterior_matches_the_conjugate_gaussian():
     assert np.trapezoid(post.density, post.levels) == pytest.approx(1.0)
 
 
+@pytest.mark.slow
 def test_prestress_posterior_api_and_small_coverage(tmp_path):
     """The issue's call; then 12 synthetic truths (3 passes each) under the thesis's hypothesis: the
     95 % intervals hold the truth in at least 9 (binomial: P(< 9 | p = 0.95) = 0.2 %)."""

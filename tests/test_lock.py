@@ -55,6 +55,7 @@ def test_holder_recorded_and_timeout_names_it(tmp_path):
             pass
 
 
+@pytest.mark.slow
 def test_a_sigkilled_holder_never_blocks(tmp_path):
     """The kernel drops a killed holder's flock: the next process takes the folder at once and
     says that the lock it replaced was stale (its pid is gone)."""

@@ -71,6 +71,7 @@ def test_peak_statistics_on_synthetic_spectra():
 
 
 @pytest.mark.filterwarnings("ignore:dt = 0.001 s is coarse")
+@pytest.mark.slow
 def test_quarter_car_spectra_result_round_trips_and_indexes():
     """QuarterCarSpectra: to_arrays/from_arrays round trip (the cache format) and named access."""
     qc = thesis.quarter_car_spectra([0, 1], cases=[1], speeds=(30.0,), classes=("A", "B"), levels=(60, 100),

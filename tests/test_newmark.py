@@ -42,6 +42,7 @@ def _run(scheme, omega_b, zeta_b, m, k, c, dt, n, x0b=1.0, x0v=0.02):
 
 
 @pytest.mark.parametrize("scheme", ["coupled", "iterative"])
+@pytest.mark.slow
 def test_undamped_matches_exact_discrete_newmark(scheme):
     wb, m, k, dt, n = 2 * np.pi * 3.0, 300.0, 7.85e5, 2e-3, 2000
     qb, zv = _run(scheme, wb, 0.0, m, k, 0.0, dt, n)

@@ -26,6 +26,7 @@ def _check_figure(fig):
 
 
 @pytest.mark.parametrize("name", sorted(CHAPTER_PANELS))
+@pytest.mark.slow
 def test_chapter_panel_draws_at_default_and_every_extreme(name):
     panel = CHAPTER_PANELS[name]()
     cases = panel.cases()
@@ -181,6 +182,7 @@ def test_steady_limits_keep_still_for_small_changes_and_refit_for_large_ones():
     plt.close(fig)
 
 
+@pytest.mark.slow
 def test_live_chapter_panels_open_with_the_default_filling_the_axes():
     """The live view (not only the static figure) shows the default state at a readable scale."""
     for make in CHAPTER_PANELS.values():
@@ -209,6 +211,7 @@ def test_controls_without_effect_are_disabled():
 
 
 @pytest.mark.parametrize("name, chapter_dt", [("chapter 2", thesis.CH2_DT), ("chapter 3", 1e-4), ("chapter 4", 1e-4)])
+@pytest.mark.slow
 def test_panel_time_step_is_accurate_against_the_chapter_step(name, chapter_dt):
     """The panels integrate at PANEL_DT = 2e-4 s; at the chapter's own step the plotted
     curves differ by less than 1 % of their peak (checked, not assumed)."""
@@ -228,6 +231,7 @@ def test_panel_time_step_is_accurate_against_the_chapter_step(name, chapter_dt):
             assert np.abs(yc[m] - yi[m]).max() <= 0.01 * np.abs(yi[m]).max(), (name, ax_c.get_ylabel(), lc.get_label())
 
 
+@pytest.mark.slow
 def test_chapter3_panel_live_moves_every_control():
     """The widget callback path of a chapter panel at every control extreme."""
     panel = thesis.panels.chapter3_panel()

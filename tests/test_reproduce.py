@@ -15,6 +15,7 @@ def _write(path, sources):
     nbformat.write(nb, str(path))
 
 
+@pytest.mark.slow
 def test_reproduce_collects_items_and_reports_failure(tmp_path, capsys):
     nb_dir, out = tmp_path / "nb", tmp_path / "out"
     nb_dir.mkdir()
@@ -30,6 +31,7 @@ def test_reproduce_collects_items_and_reports_failure(tmp_path, capsys):
     assert "Table 2.2" in (out / "report.md").read_text()
 
 
+@pytest.mark.slow
 def test_stalled_cell_fails_with_the_cell_named(tmp_path, capsys):
     """A cell that runs past the per-cell timeout fails the run (never a hang) and is named."""
     nb_dir, out = tmp_path / "nb", tmp_path / "out"
@@ -41,6 +43,7 @@ def test_stalled_cell_fails_with_the_cell_named(tmp_path, capsys):
     assert "01-stall.ipynb" in err and "cell 2" in err and "time.sleep(60)" in err and "timeout of 3 s" in err
 
 
+@pytest.mark.slow
 def test_dead_kernel_is_reported_as_such(tmp_path, capsys):
     """A kernel that dies is reported as a dead kernel, with the cell it was executing."""
     nb_dir, out = tmp_path / "nb", tmp_path / "out"
@@ -52,6 +55,7 @@ def test_dead_kernel_is_reported_as_such(tmp_path, capsys):
     assert "kernel died" in err and "cell 2" in err and "os._exit" in err
 
 
+@pytest.mark.slow
 def test_panel_error_fails_the_run_and_no_widget_state_is_stored(tmp_path, capsys):
     """A panel whose computation raises fails the notebook (it is drawn at top level, never
     only inside a widget callback); a working panel leaves no widget state in the stored copy."""
@@ -74,6 +78,7 @@ def test_panel_error_fails_the_run_and_no_widget_state_is_stored(tmp_path, capsy
     assert "application/vnd.jupyter.widget" not in stored and "image/png" in stored
 
 
+@pytest.mark.slow
 def test_output_folder_governs_figures_and_cache(tmp_path):
     """--output points the notebooks' figure_dir and cache_dir parameters inside it."""
     nb_dir, out = tmp_path / "nb", tmp_path / "out"
@@ -108,6 +113,7 @@ def test_cell_timeout_is_validated(monkeypatch):
     assert start_timeout() == 30.0
 
 
+@pytest.mark.slow
 def test_reproduce_writes_web_pages_with_an_index(tmp_path):
     """Each executed notebook becomes output/html/<stem>.html; the index links them and the report."""
     nb_dir, out = tmp_path / "nb", tmp_path / "out"
@@ -130,6 +136,7 @@ def test_reproduce_writes_web_pages_with_an_index(tmp_path):
     assert "href='02-other.html'" in index and "page from an earlier run" in index
 
 
+@pytest.mark.slow
 def test_concurrent_notebooks_give_the_serial_report(tmp_path, capsys, monkeypatch):
     """-j 2: notebooks at once, each in its own process with its own environment (its report file;
     sweeps serial, so that two notebooks do not each start a cluster); the report equals the one of
@@ -181,6 +188,7 @@ def _wait_for(predicate, what, timeout=120.0):
         time.sleep(0.1)
 
 
+@pytest.mark.slow
 def test_two_runs_on_one_output_serialise_and_report_each_item_once(tmp_path):
     """Issue 21.1: two ``reproduce`` processes on one --output.  Before the lock both exited 0 and
     report.json held every item twice.  Now the second waits for the first (it says who holds the
@@ -242,6 +250,7 @@ def test_a_held_output_times_out_naming_its_holder(tmp_path, capsys):
             reproduce(notebook_dir=nb_dir, out_dir=out, wait_for_lock=bad)
 
 
+@pytest.mark.slow
 def test_a_stale_lock_of_a_dead_run_is_replaced(tmp_path, capsys):
     """A lock file left by a run that died (its pid is gone) does not block: it is replaced, said so,
     and removed at the end."""

@@ -32,6 +32,7 @@ def test_moving_force_against_fryba(alpha, zeta):
 
 
 @pytest.mark.parametrize("case", ["ref6", "ref21"])
+@pytest.mark.slow
 def test_verification_vehicles_against_ode_reference(case):
     """Ref. [6] quarter car (thesis Fig. 2.6) and Ref. [21] rigid bar (Figs.
     2.8-2.9): midspan deflection within 0.5 % and body acceleration within 1 %
@@ -91,6 +92,7 @@ def test_convergence_in_dt():
     assert d2 < 0.01 * peaks[2]
 
 
+@pytest.mark.slow
 def test_convergence_in_modes():
     """Midspan deflection converges with the number of modes (10 vs 20 within 0.5 %)."""
     bridge = thesis.table_2_1_bridge(2)
@@ -102,6 +104,7 @@ def test_convergence_in_modes():
     assert np.max(np.abs(w[2] - w[20])) > np.max(np.abs(w[10] - w[20]))
 
 
+@pytest.mark.slow
 def test_half_car_creeping_reproduces_statics():
     """v -> 0: the response equals the static deflection under the static axle
     loads and the tire forces equal those loads (Eq. 2.19 static part)."""

@@ -86,6 +86,7 @@ def test_two_span_self_weight_reaction():
     assert V == pytest.approx(5 * q * L / 4, rel=1e-6)
 
 
+@pytest.mark.slow
 def test_exact_solution_satisfies_the_beam_column_equation():
     """EI w'''' + P w'' = q, checked by finite differences of w'' inside spans."""
     b = bvi.Bridge(spans=[L, L, 12.0], EI=EI_T21, m=M_T21, prestress=bvi.Prestress(P=P_T21, Mo=MO_T21),
@@ -101,6 +102,7 @@ def test_exact_solution_satisfies_the_beam_column_equation():
 
 
 @pytest.mark.parametrize("method", ["ritz", "fe"])
+@pytest.mark.slow
 def test_modal_initial_deflection_close_to_the_exact_solution(method):
     """Fig. 2.4 / 3.5 / 4.4: the truncated modal camber and self-weight
     deflection converge to the exact ones: with the thesis's 10 modes within
@@ -116,6 +118,7 @@ def test_modal_initial_deflection_close_to_the_exact_solution(method):
             assert np.max(np.abs(modal - exact)) < tol * np.max(np.abs(exact))
 
 
+@pytest.mark.slow
 def test_initial_deflection_is_the_sum():
     b = bvi.Bridge(spans=[L, L], EI=EI_T21, m=M_T21, prestress=bvi.Prestress(P=P_T21, Mo=MO_T21),
                    settlement={0: 0.02}, gravity=True)

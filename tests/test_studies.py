@@ -116,6 +116,7 @@ def _labelled(fig):
 
 
 @pytest.mark.filterwarnings("ignore:dt = .* is coarse")
+@pytest.mark.slow
 def test_chapter2_figures_from_a_small_sweep():
     b = lambda n: thesis.table_2_1_bridge(n)                              # noqa: E731
     run = lambda n, v, h=False: thesis.chapter2_crossing(b(n), v, dt=2e-3, n_modes=4, histories=h)   # noqa: E731
@@ -188,6 +189,7 @@ def _check(fig, n_axes=None):
     plt.close(fig)
 
 
+@pytest.mark.slow
 def test_chapter2_figures(cheap):
     x = np.linspace(0, 36, 50)
     _check(figures.fig_2_4(x, np.sin(x), np.sin(x), 10), 1)
@@ -203,6 +205,7 @@ def test_chapter2_figures(cheap):
     _check(figures.fig_2_6_2_8_2_9({"a": (res, ref, 30.0, 27.78), "b": (res, ref, 30.0, 27.78)}), 3)
 
 
+@pytest.mark.slow
 def test_chapter3_figures(cheap):
     x, t = np.linspace(0, 36, 50), np.linspace(0, 1, 20)
     _check(figures.fig_3_5(x, -np.sin(x), -np.sin(x)), 1)

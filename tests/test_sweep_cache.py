@@ -83,6 +83,7 @@ def test_truncated_real_file_heals(tmp_path):
     assert compute.calls == 1
 
 
+@pytest.mark.slow
 def test_killed_writer_leaves_no_partial_file(tmp_path):
     """A process killed while writing a large cache entry leaves the previous file intact."""
     p = tmp_path / "c.npz"

@@ -45,6 +45,7 @@ def where(a):
     return os.getpid()
 
 
+@pytest.mark.slow
 def test_serial_parallel_and_chunkings_identical(client):
     grid = {"a": range(7), "b": [0.5, 1.5, 2.5]}
     serial = bvi.sweep(noisy, grid, seed=2026, serial=True)
@@ -67,6 +68,7 @@ def test_point_seeds_are_the_spawned_children_and_recorded():
     assert other[0]["result"] != rows[0]["result"]
 
 
+@pytest.mark.slow
 def test_real_study_serial_equals_parallel(client):
     """A chapter-3 roughness Monte Carlo (closures over bridges and tables go to the workers)."""
     from bvi_lib import thesis
@@ -95,6 +97,7 @@ FAIL_SCRIPT = textwrap.dedent("""
 """)
 
 
+@pytest.mark.slow
 def test_resume_after_a_killed_run(tmp_path):
     """The process is killed (SIGKILL) while computing point 6: chunks [0,1] [2,3] [4,5] are stored;
     the rerun computes 6..11 only and returns every result."""
@@ -113,6 +116,7 @@ def test_resume_after_a_killed_run(tmp_path):
     assert log.read_text().split() == [str(i) for i in range(6, 12)]
 
 
+@pytest.mark.slow
 def test_resume_in_parallel_recomputes_nothing(tmp_path, client):
     calls = tmp_path / "calls.log"
 
@@ -154,6 +158,7 @@ def flaky_log(path):
 
 
 @pytest.mark.parametrize("parallel", [False, True])
+@pytest.mark.slow
 def test_failing_point_retried_once_and_reported(tmp_path, client, parallel):
     log, store = tmp_path / "calls.log", tmp_path / "store"
     f = flaky_log(log)
@@ -169,6 +174,7 @@ def test_failing_point_retried_once_and_reported(tmp_path, client, parallel):
     assert log.read_text().split() == ["1,y", "1,y"]
 
 
+@pytest.mark.slow
 def test_timeout_says_what_is_left(client):
     with pytest.raises(TimeoutError, match=r"no chunk finished within 0.5 s \(2 points left\)"):
         bvi.sweep(lambda i: time.sleep(30), {"i": [0, 1]}, client=client, chunk_size=1, timeout=0.5)
@@ -205,6 +211,7 @@ ENV_SCRIPT = textwrap.dedent("""
 """)
 
 
+@pytest.mark.slow
 def test_env_variable_points_sweeps_at_a_separate_scheduler(tmp_path):
     """dask scheduler + dask worker started here on 127.0.0.1; BVI_DASK_SCHEDULER=tcp://... makes an
     unchanged sweep call run there."""
@@ -242,6 +249,7 @@ def test_env_variable_points_sweeps_at_a_separate_scheduler(tmp_path):
                 p.kill()
 
 
+@pytest.mark.slow
 def test_unreachable_scheduler_is_a_clear_error(tmp_path):
     script = tmp_path / "run.py"
     script.write_text(ENV_SCRIPT)
@@ -252,6 +260,7 @@ def test_unreachable_scheduler_is_a_clear_error(tmp_path):
     assert "could not connect to the Dask scheduler 'tcp://127.0.0.1:9'" in out.stderr
 
 
+@pytest.mark.slow
 def test_killed_worker_is_replaced_and_its_chunk_rerun(tmp_path, client):
     """A worker process dies in the middle of a task (os._exit): Dask's nanny restarts it, the chunk
     runs again, and the sweep returns every result once."""

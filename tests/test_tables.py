@@ -24,6 +24,7 @@ def _key(name, r):
 
 
 @pytest.mark.parametrize("name, n_cells", [("Table 2.2", 90), ("Table 3.1", 60), ("Table 4.1", 80)])
+@pytest.mark.slow
 def test_frequency_table_cell_by_cell(name, n_cells):
     rows = thesis.frequency_table(name)
     assert len(rows) == n_cells
@@ -33,6 +34,7 @@ def test_frequency_table_cell_by_cell(name, n_cells):
         assert r["within"] or r["note"], "every cell outside tolerance must carry its evidence"
 
 
+@pytest.mark.slow
 def test_ritz_basis_reproduces_thesis_columns_closely():
     """Stronger than the acceptance tolerance: with the recorded basis sizes
     the thesis's Ritz columns are matched within 0.1 % (evidence that the

@@ -44,12 +44,13 @@ def test_quarter_car_and_rigid_bar_frequencies():
 
 
 @pytest.mark.parametrize("make, match", [
-    (lambda: bvi.QuarterCar(mv=0.0, kv=1e5), "mv"),
-    (lambda: bvi.QuarterCar(mv=1e3, kv=-1.0), "kv"),
-    (lambda: bvi.QuarterCar(mv=1e3, kv=1e5, cv=-1.0), "cv"),
-    (lambda: bvi.MovingForce(P=0.0), "P"),
-    (lambda: bvi.RigidBar(Mv=1.0, Iv=1.0, kv=1.0, cv=0.0, d=0.0), "d"),
-    (lambda: thesis.half_car(s1=-1.0), "s1"),
+    (lambda: bvi.QuarterCar(mv=0.0, kv=1e5), r"^mv \[kg\] must be"),
+    (lambda: bvi.QuarterCar(mv=1e3, kv=-1.0), r"^kv \[N/m\] must be"),
+    (lambda: bvi.QuarterCar(mv=1e3, kv=1e5, cv=-1.0), r"^cv must be"),
+    (lambda: bvi.MovingForce(P=0.0), r"^P \[N\] \(downward force\) must be"),
+    (lambda: bvi.RigidBar(Mv=1.0, Iv=1.0, kv=1.0, cv=0.0, d=0.0), r"^d must be"),
+    (lambda: bvi.RigidBar(Mv=1.0, Iv=1.0, kv=1.0, cv=-1.0, d=1.0), r"^cv must be"),
+    (lambda: thesis.half_car(s1=-1.0), r"^s1 must be"),
 ])
 def test_non_positive_parameters_rejected(make, match):
     with pytest.raises(ValueError, match=match):
@@ -72,3 +73,42 @@ def test_thesis_half_car_geometry_is_the_table_3_2_fit():
     best = rows[0]
     assert best[2] == pytest.approx(wb) and best[3] == pytest.approx(ratio)
     assert best[0] < 0.025 and best[1] < 0.07
+
+
+def test_parameters_are_stored_as_the_validated_floats():
+    """Mutation testing: the checked value (a Python float) must replace the argument, so a numpy
+    scalar or 0-d array never travels into the solver's arrays as another type."""
+    vehicles = [bvi.MovingForce(P=np.array(5e4)), bvi.QuarterCar(mv=np.int64(1000), kv=np.float32(4e5), cv=np.array(10)),
+                bvi.RigidBar(Mv=np.int64(5), Iv=np.array(2.0), kv=np.int64(7), cv=np.int64(1), d=np.float32(2.0))]
+    for v in vehicles:
+        for name, value in vars(v).items():
+            assert type(value) is float, (type(v).__name__, name, type(value))
+
+
+def test_rigid_bar_system_is_the_two_axle_bar_of_ref_21():
+    """Every field of the rigid bar's system against the bar written out: axles at 0 and d behind
+    the front, contact points z -/+ (d/2) theta (pitch nose-down positive), each carrying half the
+    weight, C = cv sum a a^T, body heave is DOF 0."""
+    Mv, Iv, kv, cv, d = 5.4e5, 1.38e7, 4.135e7, 2.0e5, 17.5
+    s = bvi.RigidBar(Mv=Mv, Iv=Iv, kv=kv, cv=cv, d=d).system()
+    a = np.array([[1.0, -d / 2], [1.0, d / 2]])
+    np.testing.assert_array_equal(s.a, a)
+    np.testing.assert_array_equal(s.offsets, [0.0, d])
+    np.testing.assert_array_equal(s.kc, [kv, kv])
+    np.testing.assert_array_equal(s.cc, [cv, cv])
+    np.testing.assert_allclose(s.Ws, [Mv * bvi.G / 2] * 2, rtol=1e-15)
+    np.testing.assert_allclose(s.C, cv * np.array([[2.0, 0.0], [0.0, d**2 / 2]]), rtol=1e-15)
+    np.testing.assert_allclose(s.K, kv * np.array([[2.0, 0.0], [0.0, d**2 / 2]]), rtol=1e-15)
+    np.testing.assert_array_equal(s.M, np.diag([Mv, Iv]))
+    assert s.body == 0 and s.dof_names == ("z", "theta") and s.n_axles == 2 and s.length == d
+
+
+def test_as_systems_takes_one_vehicle_or_a_list():
+    from bvi_lib.vehicles import as_systems
+
+    q = bvi.QuarterCar(mv=1e3, kv=4e5)
+    one = as_systems(q)
+    assert len(one) == 1 and one[0].dof_names == ("z",)
+    assert len(as_systems([q, bvi.MovingForce(P=1e4)])) == 2
+    with pytest.raises(ValueError, match="^vehicles: at least one vehicle is needed$"):
+        as_systems([])
