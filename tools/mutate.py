@@ -98,7 +98,7 @@ def run_module(module: str, tests: list, budget: float, out: Path) -> dict:
             finished = True
         except subprocess.TimeoutExpired:
             finished = False
-        finally:
+        finally:                                   # also on Ctrl-C / SIGTERM: never leave mutmut running
             if proc.poll() is None:
                 os.killpg(proc.pid, signal.SIGTERM)
                 try:
@@ -120,7 +120,14 @@ def run_module(module: str, tests: list, budget: float, out: Path) -> dict:
     return {"module": module, "finished": finished, "seconds": seconds, "status": status, "diffs": diffs}
 
 
+def _stop_on_sigterm(signum, frame):
+    """SIGTERM (e.g. from ``timeout``) unwinds like Ctrl-C, so the running mutmut's process group is
+    stopped and its temporary copy removed (the ``finally`` blocks of :func:`run_module`)."""
+    raise KeyboardInterrupt(f"signal {signum}")
+
+
 def main(argv=None) -> int:
+    signal.signal(signal.SIGTERM, _stop_on_sigterm)
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("modules", nargs="*", help=f"modules of the physics core: {', '.join(CORE)}")
     ap.add_argument("--budget", type=float, default=300.0, help="seconds of mutmut per module (default 300)")
