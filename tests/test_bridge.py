@@ -50,3 +50,54 @@ def test_prestress_at_buckling_is_rejected():
 def test_settlement_sign():
     b = bvi.Bridge(spans=[18.0, 18.0], EI=EI_T21, m=M_T21, settlement={1: 0.072})
     assert b.support_displacement(1) == -0.072 and b.support_displacement(0) == 0.0
+
+
+def test_prestress_scaling_at_zero_and_without_force():
+    """Mutation testing (bridge.Prestress.scaled): factors of 0 are legal (no prestress, a straight
+    tendon), negative ones are refused naming the factor; a pure moment (P = 0) is scaled by
+    e_factor alone (there is no force to scale)."""
+    ps = bvi.Prestress(P=3.113e6, Mo=1.058e6)
+    none = ps.scaled(P_factor=0.0)
+    assert none.P == 0.0 and none.Mo == 0.0
+    straight = ps.scaled(e_factor=0.0)
+    assert straight.P == ps.P and straight.Mo == 0.0
+    moment = bvi.Prestress(P=0.0, Mo=1e5).scaled(P_factor=0.5, e_factor=2.0)
+    assert moment.P == 0.0 and moment.Mo == pytest.approx(2e5)
+    for kw, name in ((dict(P_factor=-0.1), "P_factor"), (dict(e_factor=-0.1), "e_factor")):
+        with pytest.raises(ValueError, match=f"^{name} must be"):
+            ps.scaled(**kw)
+
+
+def test_bridge_stores_its_validated_values():
+    """Spans become a tuple of floats (a scalar is one span), EI, m and zeta Python floats; 20 spans
+    are the most accepted; a span of any positive length is legal."""
+    b = bvi.Bridge(spans=np.array([18, 18]), EI=np.int64(3_000_000_000), m=np.array(2000), zeta=np.float32(0.02))
+    assert b.spans == (18.0, 18.0) and all(type(s) is float for s in b.spans)
+    assert type(b.EI) is float and type(b.m) is float and type(b.zeta) is float
+    assert bvi.Bridge(spans=18.0, EI=1e9, m=1e3).spans == (18.0,)
+    assert bvi.Bridge(spans=[0.5], EI=1e9, m=1e3).length == 0.5
+    assert bvi.Bridge(spans=[5.0] * 20, EI=1e9, m=1e3).n_spans == 20
+    with pytest.raises(ValueError, match="^spans: at most 20 spans are supported, got 21$"):
+        bvi.Bridge(spans=[5.0] * 21, EI=1e9, m=1e3)
+
+
+@pytest.mark.parametrize("kw, match", [(dict(spans=[]), r"^spans must be a non-empty sequence"),
+                                       (dict(EI=-1.0), r"^EI \[N m\^2\] must be"),
+                                       (dict(m=0.0), r"^m \[kg/m\] must be"),
+                                       (dict(zeta=1.0), r"^zeta must be")])
+def test_bridge_errors_name_the_parameter_with_its_unit(kw, match):
+    args = dict(spans=[18.0], EI=1e9, m=1e3)
+    args.update(kw)
+    with pytest.raises(ValueError, match=match):
+        bvi.Bridge(**args)
+
+
+def test_high_damping_warns_above_20_percent_at_the_callers_line():
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        bvi.Bridge(spans=[18.0], EI=1e9, m=1e3, zeta=0.2)                 # the threshold itself: no warning
+    with pytest.warns(UserWarning, match="zeta = 0.25 is far above") as rec:
+        bvi.Bridge(spans=[18.0], EI=1e9, m=1e3, zeta=0.25)
+    assert rec[0].filename == __file__                                  # stacklevel points at the caller
