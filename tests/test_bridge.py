@@ -101,3 +101,47 @@ def test_high_damping_warns_above_20_percent_at_the_callers_line():
     with pytest.warns(UserWarning, match="zeta = 0.25 is far above") as rec:
         bvi.Bridge(spans=[18.0], EI=1e9, m=1e3, zeta=0.25)
     assert rec[0].filename == __file__                                  # stacklevel points at the caller
+
+
+def test_settlement_limits_use_the_spans_beside_the_support():
+    """Mutation testing (bridge._checked_settlement): every support 0..n_spans may settle; the angular
+    distortion s / (shorter adjacent span) is checked against AASHTO's 0.004 (continuous, warning)
+    and the model's 0.05 (error, which prints the limit in metres) -- with the spans beside the
+    support: on spans 10, 30, 30 m, 0.2 m at support 1 is 0.02 of the 10 m span."""
+    import warnings
+
+    b = bvi.Bridge(spans=[18.0, 18.0], EI=1e9, m=1e3, settlement={np.int64(2): 0.01})
+    assert b.settlement == {2: 0.01} and type(next(iter(b.settlement))) is int and b.support_displacement(2) == -0.01
+    with pytest.raises(ValueError, match="settlement support number"):
+        bvi.Bridge(spans=[18.0, 18.0], EI=1e9, m=1e3, settlement={3: 0.01})
+    with pytest.warns(UserWarning, match=r"support 1: angular distortion 0.02 exceeds the AASHTO limit 0.004") as rec:
+        bvi.Bridge(spans=[10.0, 30.0, 30.0], EI=1e9, m=1e3, settlement={1: 0.2})
+    assert rec[0].filename == __file__
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")                                   # exactly at the limit: legal, silent
+        bvi.Bridge(spans=[10.0, 30.0, 30.0], EI=1e9, m=1e3, settlement={3: 0.12})
+    with pytest.raises(ValueError, match=r"adjacent span \(0\.5 m\)"):
+        bvi.Bridge(spans=[10.0, 30.0, 30.0], EI=1e9, m=1e3, settlement={1: 0.6})
+    with pytest.raises(ValueError, match=r"adjacent span \(0\.5 m\)"):
+        bvi.Bridge(spans=[30.0, 30.0, 10.0], EI=1e9, m=1e3, settlement={3: 0.6})
+
+
+def test_near_buckling_warning_states_the_fraction_and_the_amplification():
+    """One simply supported span: P_cr = pi^2 EI / L^2 (Euler); at 95 % the camber is amplified
+    1 / (1 - 0.95) = 20x, and exactly P_cr is refused."""
+    EI, L = 1e9, 20.0
+    P_cr = np.pi**2 * EI / L**2
+    with pytest.warns(UserWarning, match=r"is 95 % of the buckling load .* amplified 20x") as rec:
+        bvi.Bridge(spans=[L], EI=EI, m=1e3, prestress=bvi.Prestress(P=0.95 * P_cr))
+    assert rec[0].filename == __file__
+    exact = bvi.Bridge(spans=[L], EI=EI, m=1e3).buckling_load
+    assert exact == pytest.approx(P_cr, rel=1e-6)
+    with pytest.raises(ValueError, match="at or beyond the buckling load"):
+        bvi.Bridge(spans=[L], EI=EI, m=1e3, prestress=bvi.Prestress(P=exact))
+
+
+def test_flags_and_prestress_are_stored_as_checked():
+    b = bvi.Bridge(spans=[18.0], EI=1e9, m=1e3, prestress=None, gravity=np.True_, continuous=np.False_)
+    assert b.prestress == bvi.Prestress() and b.gravity is True and b.continuous is False and b.settlement == {}
+    with pytest.raises(TypeError, match=r"^prestress .*bvi_lib\.Prestress, or None"):
+        bvi.Bridge(spans=[18.0], EI=1e9, m=1e3, prestress=5.0)
