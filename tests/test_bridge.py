@@ -134,6 +134,11 @@ def test_near_buckling_warning_states_the_fraction_and_the_amplification():
     with pytest.warns(UserWarning, match=r"is 95 % of the buckling load .* amplified 20x") as rec:
         bvi.Bridge(spans=[L], EI=EI, m=1e3, prestress=bvi.Prestress(P=0.95 * P_cr))
     assert rec[0].filename == __file__
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")                                   # half the buckling load: silent
+        bvi.Bridge(spans=[L], EI=EI, m=1e3, prestress=bvi.Prestress(P=0.5 * P_cr))
     exact = bvi.Bridge(spans=[L], EI=EI, m=1e3).buckling_load
     assert exact == pytest.approx(P_cr, rel=1e-6)
     with pytest.raises(ValueError, match="at or beyond the buckling load"):
@@ -143,5 +148,8 @@ def test_near_buckling_warning_states_the_fraction_and_the_amplification():
 def test_flags_and_prestress_are_stored_as_checked():
     b = bvi.Bridge(spans=[18.0], EI=1e9, m=1e3, prestress=None, gravity=np.True_, continuous=np.False_)
     assert b.prestress == bvi.Prestress() and b.gravity is True and b.continuous is False and b.settlement == {}
+    for text in ("18", b"18", {0: 18.0}, None):
+        with pytest.raises(TypeError, match=r"^spans must be a sequence of span lengths in m"):
+            bvi.Bridge(spans=text, EI=1e9, m=1e3)
     with pytest.raises(TypeError, match=r"^prestress .*bvi_lib\.Prestress, or None"):
         bvi.Bridge(spans=[18.0], EI=1e9, m=1e3, prestress=5.0)
