@@ -36,6 +36,7 @@ def test_supports_and_segments():
 # Bad input: see tests/test_bad_input.py (one table for the whole public API).
 
 
+@pytest.mark.slow
 def test_prestress_at_buckling_is_rejected():
     """P_cr of two equal continuous spans is pi^2 EI / L^2 (each span buckles
     as a pinned column, the interior support sitting on a node)."""
@@ -49,3 +50,106 @@ def test_prestress_at_buckling_is_rejected():
 def test_settlement_sign():
     b = bvi.Bridge(spans=[18.0, 18.0], EI=EI_T21, m=M_T21, settlement={1: 0.072})
     assert b.support_displacement(1) == -0.072 and b.support_displacement(0) == 0.0
+
+
+def test_prestress_scaling_at_zero_and_without_force():
+    """Mutation testing (bridge.Prestress.scaled): factors of 0 are legal (no prestress, a straight
+    tendon), negative ones are refused naming the factor; a pure moment (P = 0) is scaled by
+    e_factor alone (there is no force to scale)."""
+    ps = bvi.Prestress(P=3.113e6, Mo=1.058e6)
+    none = ps.scaled(P_factor=0.0)
+    assert none.P == 0.0 and none.Mo == 0.0
+    straight = ps.scaled(e_factor=0.0)
+    assert straight.P == ps.P and straight.Mo == 0.0
+    moment = bvi.Prestress(P=0.0, Mo=1e5).scaled(P_factor=0.5, e_factor=2.0)
+    assert moment.P == 0.0 and moment.Mo == pytest.approx(2e5)
+    for kw, name in ((dict(P_factor=-0.1), "P_factor"), (dict(e_factor=-0.1), "e_factor")):
+        with pytest.raises(ValueError, match=f"^{name} must be"):
+            ps.scaled(**kw)
+
+
+def test_bridge_stores_its_validated_values():
+    """Spans become a tuple of floats (a scalar is one span), EI, m and zeta Python floats; 20 spans
+    are the most accepted; a span of any positive length is legal."""
+    b = bvi.Bridge(spans=np.array([18, 18]), EI=np.int64(3_000_000_000), m=np.array(2000), zeta=np.float32(0.02))
+    assert b.spans == (18.0, 18.0) and all(type(s) is float for s in b.spans)
+    assert type(b.EI) is float and type(b.m) is float and type(b.zeta) is float
+    assert bvi.Bridge(spans=18.0, EI=1e9, m=1e3).spans == (18.0,)
+    assert bvi.Bridge(spans=[0.5], EI=1e9, m=1e3).length == 0.5
+    assert bvi.Bridge(spans=[5.0] * 20, EI=1e9, m=1e3).n_spans == 20
+    with pytest.raises(ValueError, match="^spans: at most 20 spans are supported, got 21$"):
+        bvi.Bridge(spans=[5.0] * 21, EI=1e9, m=1e3)
+
+
+@pytest.mark.parametrize("kw, match", [(dict(spans=[]), r"^spans must be a non-empty sequence"),
+                                       (dict(EI=-1.0), r"^EI \[N m\^2\] must be"),
+                                       (dict(m=0.0), r"^m \[kg/m\] must be"),
+                                       (dict(zeta=1.0), r"^zeta must be")])
+def test_bridge_errors_name_the_parameter_with_its_unit(kw, match):
+    args = dict(spans=[18.0], EI=1e9, m=1e3)
+    args.update(kw)
+    with pytest.raises(ValueError, match=match):
+        bvi.Bridge(**args)
+
+
+def test_high_damping_warns_above_20_percent_at_the_callers_line():
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        bvi.Bridge(spans=[18.0], EI=1e9, m=1e3, zeta=0.2)                 # the threshold itself: no warning
+    with pytest.warns(UserWarning, match="zeta = 0.25 is far above") as rec:
+        bvi.Bridge(spans=[18.0], EI=1e9, m=1e3, zeta=0.25)
+    assert rec[0].filename == __file__                                  # stacklevel points at the caller
+
+
+def test_settlement_limits_use_the_spans_beside_the_support():
+    """Mutation testing (bridge._checked_settlement): every support 0..n_spans may settle; the angular
+    distortion s / (shorter adjacent span) is checked against AASHTO's 0.004 (continuous, warning)
+    and the model's 0.05 (error, which prints the limit in metres) -- with the spans beside the
+    support: on spans 10, 30, 30 m, 0.2 m at support 1 is 0.02 of the 10 m span."""
+    import warnings
+
+    b = bvi.Bridge(spans=[18.0, 18.0], EI=1e9, m=1e3, settlement={np.int64(2): 0.01})
+    assert b.settlement == {2: 0.01} and type(next(iter(b.settlement))) is int and b.support_displacement(2) == -0.01
+    with pytest.raises(ValueError, match="settlement support number"):
+        bvi.Bridge(spans=[18.0, 18.0], EI=1e9, m=1e3, settlement={3: 0.01})
+    with pytest.warns(UserWarning, match=r"support 1: angular distortion 0.02 exceeds the AASHTO limit 0.004") as rec:
+        bvi.Bridge(spans=[10.0, 30.0, 30.0], EI=1e9, m=1e3, settlement={1: 0.2})
+    assert rec[0].filename == __file__
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")                                   # exactly at the limit: legal, silent
+        bvi.Bridge(spans=[10.0, 30.0, 30.0], EI=1e9, m=1e3, settlement={3: 0.12})
+    with pytest.raises(ValueError, match=r"adjacent span \(0\.5 m\)"):
+        bvi.Bridge(spans=[10.0, 30.0, 30.0], EI=1e9, m=1e3, settlement={1: 0.6})
+    with pytest.raises(ValueError, match=r"adjacent span \(0\.5 m\)"):
+        bvi.Bridge(spans=[30.0, 30.0, 10.0], EI=1e9, m=1e3, settlement={3: 0.6})
+
+
+def test_near_buckling_warning_states_the_fraction_and_the_amplification():
+    """One simply supported span: P_cr = pi^2 EI / L^2 (Euler); at 95 % the camber is amplified
+    1 / (1 - 0.95) = 20x, and exactly P_cr is refused."""
+    EI, L = 1e9, 20.0
+    P_cr = np.pi**2 * EI / L**2
+    with pytest.warns(UserWarning, match=r"is 95 % of the buckling load .* amplified 20x") as rec:
+        bvi.Bridge(spans=[L], EI=EI, m=1e3, prestress=bvi.Prestress(P=0.95 * P_cr))
+    assert rec[0].filename == __file__
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")                                   # half the buckling load: silent
+        bvi.Bridge(spans=[L], EI=EI, m=1e3, prestress=bvi.Prestress(P=0.5 * P_cr))
+    exact = bvi.Bridge(spans=[L], EI=EI, m=1e3).buckling_load
+    assert exact == pytest.approx(P_cr, rel=1e-6)
+    with pytest.raises(ValueError, match="at or beyond the buckling load"):
+        bvi.Bridge(spans=[L], EI=EI, m=1e3, prestress=bvi.Prestress(P=exact))
+
+
+def test_flags_and_prestress_are_stored_as_checked():
+    b = bvi.Bridge(spans=[18.0], EI=1e9, m=1e3, prestress=None, gravity=np.True_, continuous=np.False_)
+    assert b.prestress == bvi.Prestress() and b.gravity is True and b.continuous is False and b.settlement == {}
+    for text in ("18", b"18", {0: 18.0}, None):
+        with pytest.raises(TypeError, match=r"^spans must be a sequence of span lengths in m"):
+            bvi.Bridge(spans=text, EI=1e9, m=1e3)
+    with pytest.raises(TypeError, match=r"^prestress .*bvi_lib\.Prestress, or None"):
+        bvi.Bridge(spans=[18.0], EI=1e9, m=1e3, prestress=5.0)
