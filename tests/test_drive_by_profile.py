@@ -79,6 +79,7 @@ def test_noise_estimate_from_a_record():
 
 # --- the forward model: superposition -------------------------------------------------------
 
+@pytest.mark.slow
 @pytest.mark.parametrize("level, settle", [(70.0, {}), (20.0, {1: 0.004}), (130.0, {0: 0.003})])
 def test_superposition_predicts_the_full_simulation(known_tables, level, settle):
     """The mean features of the posterior's model, G [gamma, beta_c, beta_s, s_k], against a full
@@ -141,6 +142,7 @@ def test_road_covariance_is_pooled_and_hartlap_scaled():
     np.testing.assert_allclose(posterior.road_covariance(tab), S * nu / (nu - 3 - 1), rtol=1e-12)
 
 
+@pytest.mark.slow
 def test_vehicle_posterior_counts_the_simulation_error_of_the_node_means(known_tables):
     """Two nodes with the same bridge model and approach tables 1 apart in log power: the posterior
     odds are exp(-N_eff/2 (d1' W d1 - d2' W d2)) with 1/N_eff = 1/N + 1/n_road (hand-computed here)."""
@@ -182,6 +184,7 @@ def test_settlement_integral_matches_quadrature():
 
 # --- coverage, unimodality, fit check -------------------------------------------------------
 
+@pytest.mark.slow
 def test_coverage_within_the_linear_gaussian_model_is_two_sided(known_tables):
     """Data drawn from the posterior's own model (Gaussian features about G theta): the 95 %
     intervals of the camber level cover 90-99 % of 120 truths; an over-wide (x3 covariance) and an
@@ -218,6 +221,7 @@ def test_coverage_within_the_linear_gaussian_model_is_two_sided(known_tables):
     assert coverage(1 / 9.0) < 0.90        # over-narrow
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("truth", [0.0, 53.0, 140.0])
 def test_posteriors_are_unimodal_on_both_sides_of_the_camber_sag_balance(known_tables, truth):
     recs = _passes(bridge_of(truth), 10, 1000 + int(truth))
@@ -233,6 +237,7 @@ def test_posteriors_are_unimodal_on_both_sides_of_the_camber_sag_balance(known_t
     assert post.fit_pvalue > 1e-3
 
 
+@pytest.mark.slow
 def test_fit_check_flags_another_road_class(known_tables):
     """Class-B passes against class-A tables: the passes scatter twice as much -> fit_pvalue < 0.01."""
     setup_b = dataclasses.replace(SETUP, road_class="B")
@@ -242,6 +247,7 @@ def test_fit_check_flags_another_road_class(known_tables):
     assert post.flagged
 
 
+@pytest.mark.slow
 def test_settlement_of_the_centre_support_is_found(known_tables):
     """10 mm at the centre support, 10 passes: found (P > 0.95) and its size covered.  (1 mm gives a
     one-pass signal-to-scatter of about 0.17 here, so 10 mm is about 5 sigma with 10 passes.)"""
@@ -257,6 +263,7 @@ def test_settlement_of_the_centre_support_is_found(known_tables):
     assert lo <= 10.0 <= hi
 
 
+@pytest.mark.slow
 def test_end_supports_are_confounded_as_the_curvature_says(known_tables):
     """Settling either end support of a two-span beam gives the same (triangular) moment, so the car,
     which feels the curvature, cannot tell left from right: their features are collinear, and
@@ -269,6 +276,7 @@ def test_end_supports_are_confounded_as_the_curvature_says(known_tables):
     assert corr(u[0], u[1]) < -0.95
 
 
+@pytest.mark.slow
 def test_speed_off_the_tables_is_resampled_with_a_warning(known_tables):
     fast = dataclasses.replace(SETUP, speed=10.2, approach_record=63.0)
     recs = _passes(bridge_of(70.0), 4, 8, setup=fast)
@@ -310,6 +318,7 @@ def test_bad_input_names_the_parameter(make, exc, match):
         make()
 
 
+@pytest.mark.slow
 def test_bad_passes_name_the_pass(known_tables):
     good = _passes(REF, 1, 4)[0]
     for bad, exc, match in ((None, TypeError, "list of PassRecord"), (5, TypeError, "list of PassRecord"),
@@ -355,6 +364,7 @@ def test_robustness_table_rules():
     assert wide.loc["wide", "coverage"] == 1.0 and wide.loc["wide", "goal met"]
 
 
+@pytest.mark.slow
 def test_profile_figures_draw_their_data(known_tables):
     import matplotlib.pyplot as plt
     import pandas as pd
@@ -380,6 +390,7 @@ def test_profile_figures_draw_their_data(known_tables):
     plt.close("all")
 
 
+@pytest.mark.slow
 def test_averaging_over_hypotheses_gives_their_probabilities(known_tables):
     """A dict of maps: the states of each are weighed together; their probabilities sum to 1, a single
     map has probability 1, and hypothesis_probabilities returns the averaged posterior's."""
