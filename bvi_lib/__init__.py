@@ -4,8 +4,18 @@ settlement, reproducing Zhong (2016, NDSU).
 Units SI; vertical displacement upward positive; P compression positive;
 settlement downward positive (see :mod:`bvi_lib.bridge`).  The thesis's own
 parameter sets, tables and studies live in :mod:`bvi_lib.thesis`.
+
+Importing the package loads only what a crossing needs (numpy, scipy,
+numba); plotting (matplotlib), the thesis's studies and panels (pandas,
+ipywidgets, IPython) and sweeps (pandas, tqdm, Dask) are imported on first
+use of their names (:func:`__getattr__`), which took ``import bvi_lib`` from
+2.0 to 0.6 s (``python3 -m bvi_lib bench``).
 """
-from . import cache, plotting, thesis
+import importlib
+import importlib.util
+import sys
+import types
+from . import cache
 from .bridge import Bridge, G, Prestress
 from .cache import cached
 from .metrics import (amplitude_spectrum, detectability, extremes, impact_factor, linear_r2, peak_error, peak_statistics, rms,
@@ -25,7 +35,6 @@ from .statics import (
                       settlement_membrane_tension,
                       static_deflection,
 )
-from .sweep import SweepError, SweepResult, sweep
 from .tables import read_table
 from .vehicles import HalfCar, MovingForce, QuarterCar, RigidBar
 
@@ -37,3 +46,37 @@ __all__ = [
     "settlement_membrane_tension", "static_deflection", "SweepError", "SweepResult", "sweep", "read_table", "HalfCar", "MovingForce",
     "QuarterCar", "RigidBar", "cache", "plotting", "thesis",
 ]
+
+#: Names imported on first use: name -> the submodule that defines it.
+_LAZY = {"sweep": "sweep", "SweepError": "sweep", "SweepResult": "sweep"}
+
+
+def __getattr__(name):
+    """``bvi_lib.<name>`` for the lazily imported names (:data:`_LAZY`) and submodules (``thesis``,
+    ``plotting``, ``identify``...), imported on first access and then kept as ordinary attributes."""
+    if name in _LAZY:
+        value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+    elif not name.startswith("_") and importlib.util.find_spec(f"{__name__}.{name}") is not None:
+        value = importlib.import_module(f".{name}", __name__)
+    else:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))
+
+
+class _Package(types.ModuleType):
+    """The package module: importing the submodule :mod:`bvi_lib.sweep` (as :mod:`bvi_lib.thesis`
+    does) must not replace the function ``bvi_lib.sweep`` by the module of that name (the import
+    system sets the parent's attribute); the function is then found by :func:`__getattr__`."""
+
+    def __setattr__(self, name, value):
+        if name in _LAZY and isinstance(value, types.ModuleType):
+            return
+        super().__setattr__(name, value)
+
+
+sys.modules[__name__].__class__ = _Package

@@ -10,6 +10,10 @@ display options under which they render in full (no "..." rows) as HTML.
 
 Units follow :mod:`bvi_lib`: axis labels carry the unit in brackets, the
 vertical displacement is upward positive.
+
+matplotlib and pandas are imported by the functions that use them, so that
+importing :mod:`bvi_lib` (whose result types link their plots here) does not
+load them (0.6 s of a 2.0 s import).
 """
 from __future__ import annotations
 
@@ -17,10 +21,7 @@ import os
 import tempfile
 from pathlib import Path
 
-import matplotlib as mpl
-import matplotlib.pyplot as plt
 import numpy as np
-import pandas as pd
 
 #: The figure style of every notebook (matplotlib rcParams).
 STYLE = {"figure.dpi": 110, "axes.grid": True, "font.size": 10, "legend.fontsize": 8}
@@ -32,6 +33,9 @@ TABLE_OPTIONS = {"display.max_rows": 500, "display.max_columns": 50, "display.wi
 
 def notebook_style() -> None:
     """Apply :data:`STYLE` to matplotlib and :data:`TABLE_OPTIONS` to pandas."""
+    import matplotlib as mpl
+    import pandas as pd
+
     mpl.rcParams.update(STYLE)
     for key, value in TABLE_OPTIONS.items():
         pd.set_option(key, value)
@@ -75,6 +79,8 @@ def save(fig, name: str, figure_dir, close: bool = False) -> None:
         Path(tmp).unlink(missing_ok=True)
         raise
     if close:
+        import matplotlib.pyplot as plt
+
         plt.close(fig)
 
 
@@ -95,6 +101,8 @@ def legends(axes, **kw) -> None:
 def _axes(axes, n: int, figsize, **subplot_kw):
     """`axes` flattened, or n new axes in one row-major figure."""
     if axes is None:
+        import matplotlib.pyplot as plt
+
         rows = 1 if n <= 3 else 2
         _, axes = plt.subplots(rows, -(-n // rows), figsize=figsize, squeeze=False, **subplot_kw)
     flat = list(getattr(axes, "flat", axes))

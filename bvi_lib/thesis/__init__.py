@@ -15,9 +15,14 @@ One job per module:
 The modelling modules of :mod:`bvi_lib` hold no thesis data; everything
 here is re-exported, so ``from bvi_lib import thesis; thesis.chapter3_bridge()``
 reads as before.
+
+Only :mod:`.params` is imported with the package; the other modules (and
+the names they export) are imported on first use (:func:`__getattr__`):
+the studies, tables and panels bring pandas, ipywidgets and IPython, which
+a crossing does not need.
 """
-from . import figures, panels
-from .calibration import fit_half_car_geometry
+import importlib
+
 from .params import (
                      A_T21,
                      CH2_DT,
@@ -51,22 +56,6 @@ from .params import (
                      table_2_3_bridge,
                      table_4_2_quarter_car,
 )
-from .studies import (Chapter2Crossing, Chapter3Crossing, QuarterCarSpectra, RoughnessMonteCarlo, cached_quarter_car_spectra,
-                      cached_roughness_monte_carlo, chapter2_crossing, chapter3_crossing,
-                      quarter_car_spectra, roughness_monte_carlo)
-from .tables import (
-                     TABLE_3_2,
-                     TABLE_3_2_COLUMNS,
-                     TOL_EXACT,
-                     comparison_frame,
-                     describe,
-                     frequency_table,
-                     table_2_4_cells,
-                     table_3_2_cells,
-                     table_4_3_cells,
-                     table_4_3_frame,
-                     tol_ritz,
-)
 
 __all__ = [
     "figures", "panels", "fit_half_car_geometry", "A_T21", "CH2_DT", "CH2_ZETA", "CH3_POINT_A", "CH3_POINT_B",
@@ -79,3 +68,34 @@ __all__ = [
     "comparison_frame", "describe", "frequency_table", "table_2_4_cells", "table_3_2_cells",
     "table_4_3_cells", "table_4_3_frame", "tol_ritz",
 ]
+
+#: Names imported on first use: name -> the module of this package that defines it.
+_LAZY = {
+    "fit_half_car_geometry": "calibration", "Chapter2Crossing": "studies", "Chapter3Crossing": "studies",
+    "QuarterCarSpectra": "studies", "RoughnessMonteCarlo": "studies",
+    "cached_quarter_car_spectra": "studies", "cached_roughness_monte_carlo": "studies",
+    "chapter2_crossing": "studies", "chapter3_crossing": "studies", "quarter_car_spectra": "studies",
+    "roughness_monte_carlo": "studies", "TABLE_3_2": "tables", "TABLE_3_2_COLUMNS": "tables",
+    "TOL_EXACT": "tables", "comparison_frame": "tables", "describe": "tables", "frequency_table": "tables",
+    "table_2_4_cells": "tables", "table_3_2_cells": "tables", "table_4_3_cells": "tables",
+    "table_4_3_frame": "tables", "tol_ritz": "tables",
+}
+
+#: Modules of this package imported on first use.
+_MODULES = ("calibration", "figures", "panels", "peaks", "studies", "tables")
+
+
+def __getattr__(name):
+    """The modules of :data:`_MODULES` and the names of :data:`_LAZY`, imported on first access."""
+    if name in _MODULES:
+        value = importlib.import_module(f".{name}", __name__)
+    elif name in _LAZY:
+        value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+    else:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))
