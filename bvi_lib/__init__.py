@@ -8,13 +8,15 @@ parameter sets, tables and studies live in :mod:`bvi_lib.thesis`.
 Importing the package loads only what a crossing needs (numpy, scipy,
 numba); plotting (matplotlib), the thesis's studies and panels (pandas,
 ipywidgets, IPython) and sweeps (pandas, tqdm, Dask) are imported on first
-use of their names (:func:`__getattr__`), which took ``import bvi_lib`` from
-2.0 to 0.6 s (``python3 -m bvi_lib bench``).
+use of their names (:func:`__getattr__`): that halved the CPU time of a
+process that imports the package (3.6 -> 1.7 s on a 2-core Xeon at 2.6 GHz,
+load 15) and took its memory from 228 to 144 MiB.
 """
 import importlib
 import importlib.util
 import sys
 import types
+
 from . import cache
 from .bridge import Bridge, G, Prestress
 from .cache import cached

@@ -1,4 +1,4 @@
-"""Command line: ``python3 -m bvi_lib reproduce`` | ``python3 -m bvi_lib bench``."""
+"""Command line: ``python3 -m bvi_lib reproduce`` | ``python3 -m bvi_lib bench`` | ``python3 -m bvi_lib warm``."""
 from __future__ import annotations
 
 import argparse
@@ -19,13 +19,19 @@ def main(argv=None) -> int:
                      help="notebooks run at once, each in its own process (default 1; sweeps inside then "
                           "run serially unless BVI_DASK_SCHEDULER names a cluster)")
     sub.add_parser("bench", help="print timing figures of the core computations and of sweeps")
+    sub.add_parser("warm", help="compile the time-stepping kernels once into numba's disk cache (bvi_lib.warm)")
     args = parser.parse_args(argv)
-    # each command imports only what it runs (bench needs no papermill, reproduce no numba warm-up)
+    # each command imports only what it runs (bench and warm need no papermill)
     if args.command == "reproduce":
         from .reproduce import reproduce
 
         return reproduce(out_dir=args.output, only=args.only, timeout=args.cell_timeout, in_place=args.in_place,
                          n_jobs=args.jobs)
+    if args.command == "warm":
+        from .warm import warm
+
+        warm()
+        return 0
     from .bench import main as bench
 
     return bench()

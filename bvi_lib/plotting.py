@@ -13,7 +13,7 @@ vertical displacement is upward positive.
 
 matplotlib and pandas are imported by the functions that use them, so that
 importing :mod:`bvi_lib` (whose result types link their plots here) does not
-load them (0.6 s of a 2.0 s import).
+load them (0.6 of the former 2.0 s import, by ``python3 -X importtime``).
 """
 from __future__ import annotations
 

@@ -7,15 +7,22 @@ interpolated with cubic Hermite splines (values and slopes at the nodes).
 
 :class:`Precomputation` holds them explicitly for one modal basis: build it
 once and pass it as ``simulate(..., modes=pre)`` to reuse the tables across
-runs (sweeps); a plain :class:`~bvi_lib.modal.ModalBasis` builds fresh ones.
-Nothing is stored on the modal basis itself.  :class:`PrecomputationCache`
-keeps one per bridge for studies and panels that revisit bridges.
+runs (sweeps).  Without one, :func:`bvi_lib.simulate` takes its tables from
+:func:`shared_precomputation`, which keeps the last :data:`KEEP_BASES` (one per
+modal basis passed, or per bridge and basis settings when it computes the modes
+itself), so that repeated calls with a plain :class:`~bvi_lib.modal.ModalBasis`
+or with ``n_modes`` only reuse them too.  Nothing is stored on the modal basis
+itself.  :class:`PrecomputationCache` keeps one per bridge, unbounded, for
+studies and panels that revisit bridges.
 
 Units: m; displacements upward positive.
 """
 from __future__ import annotations
 
+from collections import OrderedDict
+
 import numpy as np
+from numba import njit
 from scipy.interpolate import CubicHermiteSpline
 
 from .bridge import G
@@ -35,6 +42,10 @@ KEEP_AXLE_BYTES = 64 * 2**20
 #: Road tables kept per basis (the oldest is dropped): a Monte Carlo meets a new road each run.
 KEEP_PROFILES = 16
 
+#: Precomputations kept by :func:`shared_precomputation` (the least recently used is dropped).
+#: Each holds at most one axle table (:data:`KEEP_AXLE_BYTES`) and :data:`KEEP_PROFILES` road tables.
+KEEP_BASES = 4
+
 
 def _span_grids(bridge, step=_GRID_STEP):
     """Per span: uniform grid nodes including both supports, spacing <= step."""
@@ -46,37 +57,145 @@ def _span_grids(bridge, step=_GRID_STEP):
     return grids
 
 
-class ModeTable:
+class HermiteTable:
+    """Piecewise cubic Hermite interpolation over the spans of a bridge, evaluated compiled.
+
+    Parameters
+    ----------
+    edges : ndarray, shape (n_spans + 1,)
+        The supports (m).
+    splines : list of scipy.interpolate.CubicHermiteSpline
+        One per span, on nodes from its left to its right support; values of shape
+        (n_out,) per node, or scalars (then the table returns 1-D arrays).
+
+    Calling it with positions x, shape (n_x,), returns the values and slopes, each of
+    shape (n_x, n_out) (or (n_x,) for scalar values).  A point belongs to the span
+    ``searchsorted(edges, x, "right") - 1`` (clipped to the spans: the inner support to
+    the span on its right) and is evaluated by :func:`hermite_fill`, which takes the
+    interval and performs the operations of scipy's ``PPoly`` evaluation in its order:
+    the same bits as ``spline(x), spline(x, 1)`` of that span (tests/test_simulate.py),
+    without the per-span masks and copies.
+    """
+
+    def __init__(self, edges, splines):
+        self.edges = np.asarray(edges, dtype=float)
+        self.splines = splines
+        self.scalar = splines[0].c.ndim == 2
+        knots = np.concatenate([sp.x for sp in splines])
+        coef = np.concatenate([sp.c.reshape(4, sp.c.shape[1], -1) for sp in splines], axis=1)
+        first = np.cumsum([0] + [sp.x.size for sp in splines])
+        self._packed = (self.edges, knots, first, np.ascontiguousarray(coef))
+
+    @property
+    def n_out(self) -> int:
+        return self._packed[3].shape[2]
+
+    def __call__(self, x):
+        """Values and slopes at x (n_x,): each (n_x, n_out), or (n_x,) for scalar values."""
+        x = np.ascontiguousarray(x, dtype=float).reshape(-1, 1)
+        W = np.zeros((x.shape[0], 1, self.n_out))
+        dW = np.zeros_like(W)
+        hermite_fill(x, np.ones(x.shape, dtype=bool), *self._packed, W, dW)
+        if self.scalar:
+            return W[:, 0, 0], dW[:, 0, 0]
+        return W[:, 0], dW[:, 0]
+
+    def fill(self, x, on, W, dW) -> None:
+        """``W[n, k], dW[n, k] = self(x[n, k])`` where ``on[n, k]``, in place (the axle tables).
+
+        Parameters
+        ----------
+        x : ndarray, shape (n_steps, n_axles)
+        on : ndarray of bool, shape (n_steps, n_axles)
+        W, dW : ndarray, shape (n_steps, n_axles, n_out), C-contiguous
+            Left unchanged where ``on`` is False.
+        """
+        hermite_fill(np.ascontiguousarray(x, dtype=float), np.ascontiguousarray(on, dtype=bool), *self._packed, W, dW)
+
+
+class ModeTable(HermiteTable):
     """Cubic-Hermite tables of the mode shapes, one per span (1 cm grid).
 
     Calling it with positions x, shape (n_x,), returns ``W, W'`` each of
     shape (n_x, n_modes): the mass-normalised modes and their slopes
     (error ~ (h k)^4 / 384, below 1e-8 relative for the tenth mode of an
-    18 m span).
+    18 m span).  :meth:`fill` writes the axle tables of a run in place.
+    Evaluating compiled (:class:`HermiteTable`) instead of through scipy
+    took the axle tables of 40 modes at dt = 1e-5 (2 x 87 MB) 3.4x faster.
     """
 
     def __init__(self, modes: ModalBasis):
         L = modes.bridge.length
-        self.edges = modes.bridge.supports
-        self.splines = []
+        splines = []
         for g in _span_grids(modes.bridge):
             inner = np.clip(g, g[0] + 1e-9 * L, g[-1] - 1e-9 * L)   # one-sided slopes at hinges
             W, dW = modes.shapes(inner, (0, 1))
             W[:, [0, -1]] = modes.shapes(g[[0, -1]])
-            self.splines.append(CubicHermiteSpline(g, W.T, dW.T))
+            splines.append(CubicHermiteSpline(g, W.T, dW.T))
+        super().__init__(modes.bridge.supports, splines)
 
-    def __call__(self, x):
-        """W(x), W'(x): each (n_x, n_modes)."""
-        x = np.asarray(x, dtype=float)
-        span = np.clip(np.searchsorted(self.edges, x, side="right") - 1, 0, len(self.splines) - 1)
-        nm = self.splines[0].c.shape[-1]
-        W, dW = np.zeros((x.size, nm)), np.zeros((x.size, nm))
-        for s, sp in enumerate(self.splines):
-            m = span == s
-            if np.any(m):
-                W[m] = sp(x[m])
-                dW[m] = sp(x[m], 1)
-        return W, dW
+
+@njit(cache=True)
+def hermite_fill(x, on, edges, knots, first, coef, W, dW):
+    """Cubic Hermite tables of several spans at the axle positions (:class:`HermiteTable`).
+
+    Span ``s`` has the nodes ``knots[first[s]:first[s + 1]]`` and the polynomial
+    coefficients ``coef[:, first[s] - s + i, :]`` on its interval ``i`` (scipy's
+    ``PPoly.c`` of every span, concatenated), highest power first.  The span of a
+    point is ``searchsorted(edges, x, "right") - 1`` clipped to the spans, its
+    interval ``i`` the one with ``g[i] <= x < g[i + 1]`` (the last one at the right
+    end, extrapolated beyond), and with ``t = x - g[i]`` the value and slope are
+    summed as scipy's ``evaluate_poly1`` does: ``c3 + c2 t + c1 t^2 + c0 t^3`` and
+    ``c2 + 2 c1 t + 3 c0 t^2`` with the powers built by repeated products.
+    """
+    ns, na = x.shape
+    n_span = edges.size - 1
+    nm = coef.shape[2]
+    for k in range(na):
+        s = 0
+        i = 0
+        for n in range(ns):
+            if not on[n, k]:
+                continue
+            xv = x[n, k]
+            if xv != xv:                                   # NaN in, NaN out (as scipy)
+                for j in range(nm):
+                    W[n, k, j] = np.nan
+                    dW[n, k, j] = np.nan
+                continue
+            cnt = 0
+            for e in range(edges.size):
+                if edges[e] <= xv:
+                    cnt += 1
+            sp = min(max(cnt - 1, 0), n_span - 1)
+            if sp != s:
+                s = sp
+                i = 0
+            g0 = first[s]
+            m = first[s + 1] - g0
+            if not (knots[g0 + i] <= xv < knots[g0 + i + 1]):
+                if i + 2 < m - 1 and knots[g0 + i + 1] <= xv < knots[g0 + i + 2]:
+                    i += 1                                 # the next interval: an axle moving on
+                elif xv >= knots[g0 + m - 1]:
+                    i = m - 2                              # the right end (and beyond: extrapolated)
+                elif xv < knots[g0]:
+                    i = 0                                  # beyond the left end: extrapolated
+                else:                                      # elsewhere: bisection
+                    lo, hi = 0, m - 1
+                    while hi - lo > 1:
+                        mid = (lo + hi) // 2
+                        if xv < knots[g0 + mid]:
+                            hi = mid
+                        else:
+                            lo = mid
+                    i = lo
+            t = xv - knots[g0 + i]
+            ci = g0 - s + i
+            t2 = t * t
+            t3 = t2 * t
+            for j in range(nm):
+                W[n, k, j] = ((coef[3, ci, j] + coef[2, ci, j] * t) + coef[1, ci, j] * t2) + coef[0, ci, j] * t3
+                dW[n, k, j] = (coef[2, ci, j] + coef[1, ci, j] * t * 2.0) + coef[0, ci, j] * t2 * 3.0
 
 
 def initial_table(bridge, modes, initial, step):
@@ -138,7 +257,8 @@ def profile_table(bridge, modes, road, initial, w0_table=None):
 
     Returns
     -------
-    callable x -> (u, du/dx), each of shape (n_x,) (m, upward positive)
+    HermiteTable
+        Callable x -> (u, du/dx), each of shape (n_x,) (m, upward positive).
     """
     if w0_table is None:
         w0_table = initial_table(bridge, modes, initial, profile_step(road))
@@ -149,20 +269,7 @@ def profile_table(bridge, modes, road, initial, w0_table=None):
             w0 = w0 + rf(g)
             dw0 = dw0 + rf(inner, 1)
         splines.append(CubicHermiteSpline(g, w0, dw0))
-    edges = bridge.supports
-
-    def table(x):
-        x = np.asarray(x, dtype=float)
-        span = np.clip(np.searchsorted(edges, x, side="right") - 1, 0, len(splines) - 1)
-        u, du = np.zeros(x.size), np.zeros(x.size)
-        for s, sp in enumerate(splines):
-            m = span == s
-            if np.any(m):
-                u[m] = sp(x[m])
-                du[m] = sp(x[m], 1)
-        return u, du
-
-    return table
+    return HermiteTable(bridge.supports, splines)
 
 
 class Precomputation:
@@ -234,9 +341,7 @@ class Precomputation:
         ns, na = x.shape
         phi = np.zeros((ns, na, self.modes.n_modes))
         dphi = np.zeros_like(phi)
-        for k in range(na):
-            m = on[:, k]
-            phi[m, k], dphi[m, k] = self.mode_table(x[m, k])
+        self.mode_table.fill(x, on, phi, dphi)
         phi.flags.writeable = dphi.flags.writeable = False
         if 2 * phi.nbytes <= KEEP_AXLE_BYTES:
             self._axles = (key, (phi, dphi))
@@ -273,3 +378,44 @@ class PrecomputationCache:
 
     def __len__(self) -> int:
         return len(self._built)
+
+
+#: The Precomputations kept by :func:`shared_precomputation`, least recently used first (read it, do not edit it).
+SHARED: "OrderedDict[tuple, Precomputation]" = OrderedDict()
+
+
+def shared_precomputation(bridge, n_modes: int = 10, method: str = "ritz", n_functions: int | None = None,
+                          n_elements: int | None = None, modes: ModalBasis | None = None) -> Precomputation:
+    """The tables :func:`bvi_lib.simulate` uses when it is given no :class:`Precomputation`.
+
+    Given `modes`, the Precomputation of that very basis object (keyed by identity);
+    otherwise the one of ``modal_analysis(bridge, n_modes, method, n_functions,
+    n_elements)``, keyed by ``repr(bridge)`` and those settings (a bridge is a frozen
+    value object: equal parameters, equal modes), so the modal analysis itself is
+    done once.  The last :data:`KEEP_BASES` are kept, most recently used first.
+
+    Returns
+    -------
+    Precomputation
+    """
+    if modes is not None:
+        if not isinstance(modes, ModalBasis):
+            raise TypeError("modes must be a ModalBasis (from bvi_lib.modal_analysis) or a Precomputation, "
+                            f"got {type(modes).__name__}")
+        key = ("basis", id(modes))           # the entry holds `modes`: its id is not reused while kept
+    else:
+        key = ("bridge", repr(bridge), n_modes, method, n_functions, n_elements)
+    pre = SHARED.get(key)
+    if pre is None or (modes is not None and pre.modes is not modes):
+        pre = Precomputation(modes if modes is not None else
+                             modal_analysis(bridge, n_modes, method, n_functions=n_functions, n_elements=n_elements))
+        SHARED[key] = pre
+        while len(SHARED) > KEEP_BASES:
+            SHARED.popitem(last=False)
+    SHARED.move_to_end(key)
+    return pre
+
+
+def clear_shared() -> None:
+    """Drop the tables kept by :func:`shared_precomputation` (to free their memory)."""
+    SHARED.clear()

@@ -21,6 +21,10 @@ Never hangs
   does not start within ``BVI_KERNEL_START_TIMEOUT`` (default 120 s) as such.
 - Executed notebooks are stored without widget state (:func:`strip_widgets`).
 
+Before the first notebook the compiled kernels are built into numba's disk
+cache (:func:`bvi_lib.warm.warm`; a no-op when the cache is there), so that no
+notebook, parallel job or Dask worker compiles them again.
+
 Concurrency
 -----------
 ``-j N`` runs up to N notebooks at once, each in its own process (spawned,
@@ -259,6 +263,9 @@ def reproduce(notebook_dir=None, out_dir=None, only=None, parameters=None, timeo
     if not notebooks:
         print(f"no notebooks found in {nb_dir}", file=sys.stderr)
         return 2
+    from .warm import warm        # the kernels compiled once, here, not in every notebook (bvi_lib.warm)
+
+    warm()
     failures = []
     jobs = []
     for nb in notebooks:

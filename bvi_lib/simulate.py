@@ -42,9 +42,9 @@ from . import newmark
 from .bridge import Bridge
 from .checks import check_bool, check_choice, check_instance, check_int, check_number, check_positions, check_real
 from .metrics import impact_factor, static_response
-from .modal import ModalBasis, modal_analysis
+from .modal import ModalBasis
 from .plotting import plot_crossing
-from .precompute import Precomputation
+from .precompute import Precomputation, shared_precomputation
 from .road import RoadProfile, ShiftedProfile, road_function
 from .statics import initial_deflection
 from .vehicles import as_systems
@@ -557,7 +557,9 @@ def simulate(bridge, vehicles, speed: float = 20.0, dt: float = 1e-4, n_modes: i
     modes : ModalBasis or Precomputation, optional
         Reuse a basis computed for this bridge; a
         :class:`~bvi_lib.precompute.Precomputation` also reuses its
-        interpolation tables (sweeps: build it once).
+        interpolation tables (sweeps: build it once).  Without one, the
+        tables of the last few bases (and the modal analyses for `n_modes`)
+        are kept between calls (:func:`bvi_lib.precompute.shared_precomputation`).
 
     Returns
     -------
@@ -568,10 +570,12 @@ def simulate(bridge, vehicles, speed: float = 20.0, dt: float = 1e-4, n_modes: i
     vlist = list(vehicles) if isinstance(vehicles, (list, tuple)) else [vehicles]
     systems = as_systems(vlist)
     L = bridge.length
-    if modes is None:
-        modes = modal_analysis(bridge, v_["n_modes"], method, n_functions=n_functions, n_elements=n_elements)
-    tables = modes if isinstance(modes, Precomputation) else \
-        Precomputation(check_instance("modes", modes, ModalBasis, "(from bvi_lib.modal_analysis, or a Precomputation)"))
+    if isinstance(modes, Precomputation):
+        tables = modes
+    else:                              # kept across calls (bvi_lib.precompute.shared_precomputation)
+        tables = shared_precomputation(bridge, v_["n_modes"], method, n_functions, n_elements,
+                                       None if modes is None else check_instance(
+                                           "modes", modes, ModalBasis, "(from bvi_lib.modal_analysis, or a Precomputation)"))
     modes = tables.modes
     if modes.bridge != bridge:
         raise ValueError("modes were computed for a different bridge")

@@ -236,3 +236,89 @@ def test_precomputation_cache_builds_once_per_bridge():
     assert a is b and a is not c and len(cache) == 2
     np.testing.assert_array_equal(a.modes.frequencies_hz,
                                   bvi.modal_analysis(thesis.chapter4_bridge(100), 4, "ritz", n_functions=12).frequencies_hz)
+
+
+def _scipy_spans(table, x):
+    """The former evaluation of a HermiteTable: scipy's PPoly of each span on the points of that span."""
+    span = np.clip(np.searchsorted(table.edges, x, side="right") - 1, 0, len(table.splines) - 1)
+    shape = (x.size,) + table.splines[0].c.shape[2:]
+    W, dW = np.zeros(shape), np.zeros(shape)
+    for s, sp in enumerate(table.splines):
+        m = span == s
+        W[m], dW[m] = sp(x[m]), sp(x[m], 1)
+    return W, dW
+
+
+def _awkward_points(bridge, table, rng):
+    """Random points, every grid node, both sides of the inner support, the ends, a little beyond."""
+    L = bridge.length
+    nodes = np.concatenate([sp.x for sp in table.splines])
+    return np.concatenate([rng.uniform(0.0, L, 5000), nodes, [0.0, 18.0, L, np.nextafter(18.0, 0.0),
+                                                              np.nextafter(18.0, L), -1e-3, L + 1e-3]])
+
+
+@pytest.mark.parametrize("method,n_modes", [("ritz", 10), ("fe", 40)])
+def test_compiled_mode_tables_are_bitwise_scipy(method, n_modes):
+    """HermiteTable (compiled, the mode tables of every run) against scipy's PPoly evaluation per
+    span (the former path): the same bits from __call__ (points in random order, every grid node,
+    both sides of the inner support, the ends, slightly beyond) and from fill (axle tables: two axles
+    3 m apart moving on; untouched off the bridge)."""
+    from bvi_lib.precompute import ModeTable
+    bridge = thesis.chapter3_bridge(settlement={0: 0.072})
+    table = ModeTable(bvi.modal_analysis(bridge, n_modes, method))
+    x = _awkward_points(bridge, table, np.random.default_rng(1))
+    for got, ref in zip(table(x), _scipy_spans(table, x)):
+        np.testing.assert_array_equal(got, ref)
+    xs = np.sort(x)
+    X = np.stack([xs, xs - 3.0], axis=1)
+    on = (X >= 0.0) & (X <= bridge.length)
+    W, dW = np.full(X.shape + (n_modes,), 7.0), np.full(X.shape + (n_modes,), 7.0)
+    table.fill(X, on, W, dW)
+    for k in range(2):
+        ref_W, ref_dW = _scipy_spans(table, X[on[:, k], k])
+        np.testing.assert_array_equal(W[on[:, k], k], ref_W)
+        np.testing.assert_array_equal(dW[on[:, k], k], ref_dW)
+        assert np.all(W[~on[:, k], k] == 7.0) and np.all(dW[~on[:, k], k] == 7.0)     # off the bridge: untouched
+
+
+@pytest.mark.parametrize("road", [None, "B"])
+def test_compiled_road_tables_are_bitwise_scipy(road):
+    """The road table (initial deflection + roughness, scalar values) against scipy per span."""
+    from bvi_lib.precompute import Precomputation
+    bridge = thesis.chapter3_bridge(settlement={0: 0.072})
+    pre = Precomputation(bvi.modal_analysis(bridge, 4))
+    from bvi_lib.road import road_function
+    table = pre.profile(road_function(None if road is None else bvi.RoadProfile(road, 36.0, seed=3), 36.0), "exact")
+    x = _awkward_points(bridge, table, np.random.default_rng(2))
+    u, du = table(x)
+    assert u.shape == du.shape == x.shape
+    for got, ref in zip((u, du), _scipy_spans(table, x)):
+        np.testing.assert_array_equal(got, ref)
+    assert np.all(np.isnan(table(np.array([np.nan]))[0]))
+
+
+def test_plain_basis_and_n_modes_reuse_their_tables():
+    """simulate without a Precomputation keeps one per basis (precompute.shared_precomputation):
+    repeated calls with n_modes only, or with one ModalBasis object, reuse the same tables and
+    modes, and give the same bits as a run on a fresh Precomputation; the least recently used
+    of more than KEEP_BASES bases is dropped."""
+    from bvi_lib import precompute
+    precompute.clear_shared()
+    bridge = thesis.chapter4_bridge(100)
+    car = bvi.QuarterCar(1000.0, 4e5)
+    r1 = bvi.simulate(bridge, car, 10.0, dt=1e-3, n_modes=4)
+    r2 = bvi.simulate(thesis.chapter4_bridge(100), car, 10.0, dt=1e-3, n_modes=4)      # an equal bridge
+    assert r1.tables is r2.tables and r1.modes is r2.modes
+    fresh = bvi.simulate(bridge, car, 10.0, dt=1e-3, modes=bvi.Precomputation(bvi.modal_analysis(bridge, 4)))
+    np.testing.assert_array_equal(r2.q, fresh.q)
+    np.testing.assert_array_equal(r2.contact_forces, fresh.contact_forces)
+    basis = bvi.modal_analysis(bridge, 4)
+    r3, r4 = (bvi.simulate(bridge, car, 10.0, dt=1e-3, modes=basis) for _ in range(2))
+    assert r3.tables is r4.tables and r3.tables.modes is basis and r3.tables is not r1.tables
+    np.testing.assert_array_equal(r3.q, fresh.q)
+    assert bvi.simulate(bridge, car, 10.0, dt=1e-3, n_modes=3).tables is not r1.tables   # other settings
+    for level in (60.0, 70.0, 80.0):
+        bvi.simulate(thesis.chapter4_bridge(level), car, 10.0, dt=1e-3, n_modes=4)
+    assert len(precompute.SHARED) == precompute.KEEP_BASES
+    assert bvi.simulate(bridge, car, 10.0, dt=1e-3, n_modes=4).tables is not r1.tables    # dropped, rebuilt
+    precompute.clear_shared()
