@@ -3,7 +3,8 @@
 :func:`bvi_lib.simulate` evaluates, at the axle positions of every step, the
 mode shapes and their slopes and the road the tires meet (initial
 deflection + roughness).  These are tabulated once on fine grids and
-interpolated with cubic Hermite splines (values and slopes at the nodes).
+interpolated with cubic Hermite splines (values and slopes at the nodes),
+evaluated compiled (:class:`HermiteTable`).
 
 :class:`Precomputation` holds them explicitly for one modal basis: build it
 once and pass it as ``simulate(..., modes=pre)`` to reuse the tables across
@@ -22,10 +23,9 @@ from __future__ import annotations
 from collections import OrderedDict
 
 import numpy as np
-from numba import njit
-from scipy.interpolate import CubicHermiteSpline
 
 from .bridge import G
+from .hermite import HermiteTable
 from .modal import ModalBasis, modal_analysis
 from .road import RoadProfile, ShiftedProfile
 from .statics import beam_column_deflection, initial_deflection
@@ -57,62 +57,6 @@ def _span_grids(bridge, step=_GRID_STEP):
     return grids
 
 
-class HermiteTable:
-    """Piecewise cubic Hermite interpolation over the spans of a bridge, evaluated compiled.
-
-    Parameters
-    ----------
-    edges : ndarray, shape (n_spans + 1,)
-        The supports (m).
-    splines : list of scipy.interpolate.CubicHermiteSpline
-        One per span, on nodes from its left to its right support; values of shape
-        (n_out,) per node, or scalars (then the table returns 1-D arrays).
-
-    Calling it with positions x, shape (n_x,), returns the values and slopes, each of
-    shape (n_x, n_out) (or (n_x,) for scalar values).  A point belongs to the span
-    ``searchsorted(edges, x, "right") - 1`` (clipped to the spans: the inner support to
-    the span on its right) and is evaluated by :func:`hermite_fill`, which takes the
-    interval and performs the operations of scipy's ``PPoly`` evaluation in its order:
-    the same bits as ``spline(x), spline(x, 1)`` of that span (tests/test_simulate.py),
-    without the per-span masks and copies.
-    """
-
-    def __init__(self, edges, splines):
-        self.edges = np.asarray(edges, dtype=float)
-        self.splines = splines
-        self.scalar = splines[0].c.ndim == 2
-        knots = np.concatenate([sp.x for sp in splines])
-        coef = np.concatenate([sp.c.reshape(4, sp.c.shape[1], -1) for sp in splines], axis=1)
-        first = np.cumsum([0] + [sp.x.size for sp in splines])
-        self._packed = (self.edges, knots, first, np.ascontiguousarray(coef))
-
-    @property
-    def n_out(self) -> int:
-        return self._packed[3].shape[2]
-
-    def __call__(self, x):
-        """Values and slopes at x (n_x,): each (n_x, n_out), or (n_x,) for scalar values."""
-        x = np.ascontiguousarray(x, dtype=float).reshape(-1, 1)
-        W = np.zeros((x.shape[0], 1, self.n_out))
-        dW = np.zeros_like(W)
-        hermite_fill(x, np.ones(x.shape, dtype=bool), *self._packed, W, dW)
-        if self.scalar:
-            return W[:, 0, 0], dW[:, 0, 0]
-        return W[:, 0], dW[:, 0]
-
-    def fill(self, x, on, W, dW) -> None:
-        """``W[n, k], dW[n, k] = self(x[n, k])`` where ``on[n, k]``, in place (the axle tables).
-
-        Parameters
-        ----------
-        x : ndarray, shape (n_steps, n_axles)
-        on : ndarray of bool, shape (n_steps, n_axles)
-        W, dW : ndarray, shape (n_steps, n_axles, n_out), C-contiguous
-            Left unchanged where ``on`` is False.
-        """
-        hermite_fill(np.ascontiguousarray(x, dtype=float), np.ascontiguousarray(on, dtype=bool), *self._packed, W, dW)
-
-
 class ModeTable(HermiteTable):
     """Cubic-Hermite tables of the mode shapes, one per span (1 cm grid).
 
@@ -126,76 +70,13 @@ class ModeTable(HermiteTable):
 
     def __init__(self, modes: ModalBasis):
         L = modes.bridge.length
-        splines = []
+        nodes = []
         for g in _span_grids(modes.bridge):
             inner = np.clip(g, g[0] + 1e-9 * L, g[-1] - 1e-9 * L)   # one-sided slopes at hinges
             W, dW = modes.shapes(inner, (0, 1))
             W[:, [0, -1]] = modes.shapes(g[[0, -1]])
-            splines.append(CubicHermiteSpline(g, W.T, dW.T))
-        super().__init__(modes.bridge.supports, splines)
-
-
-@njit(cache=True)
-def hermite_fill(x, on, edges, knots, first, coef, W, dW):
-    """Cubic Hermite tables of several spans at the axle positions (:class:`HermiteTable`).
-
-    Span ``s`` has the nodes ``knots[first[s]:first[s + 1]]`` and the polynomial
-    coefficients ``coef[:, first[s] - s + i, :]`` on its interval ``i`` (scipy's
-    ``PPoly.c`` of every span, concatenated), highest power first.  The span of a
-    point is ``searchsorted(edges, x, "right") - 1`` clipped to the spans, its
-    interval ``i`` the one with ``g[i] <= x < g[i + 1]`` (the last one at the right
-    end, extrapolated beyond), and with ``t = x - g[i]`` the value and slope are
-    summed as scipy's ``evaluate_poly1`` does: ``c3 + c2 t + c1 t^2 + c0 t^3`` and
-    ``c2 + 2 c1 t + 3 c0 t^2`` with the powers built by repeated products.
-    """
-    ns, na = x.shape
-    n_span = edges.size - 1
-    nm = coef.shape[2]
-    for k in range(na):
-        s = 0
-        i = 0
-        for n in range(ns):
-            if not on[n, k]:
-                continue
-            xv = x[n, k]
-            if xv != xv:                                   # NaN in, NaN out (as scipy)
-                for j in range(nm):
-                    W[n, k, j] = np.nan
-                    dW[n, k, j] = np.nan
-                continue
-            cnt = 0
-            for e in range(edges.size):
-                if edges[e] <= xv:
-                    cnt += 1
-            sp = min(max(cnt - 1, 0), n_span - 1)
-            if sp != s:
-                s = sp
-                i = 0
-            g0 = first[s]
-            m = first[s + 1] - g0
-            if not (knots[g0 + i] <= xv < knots[g0 + i + 1]):
-                if i + 2 < m - 1 and knots[g0 + i + 1] <= xv < knots[g0 + i + 2]:
-                    i += 1                                 # the next interval: an axle moving on
-                elif xv >= knots[g0 + m - 1]:
-                    i = m - 2                              # the right end (and beyond: extrapolated)
-                elif xv < knots[g0]:
-                    i = 0                                  # beyond the left end: extrapolated
-                else:                                      # elsewhere: bisection
-                    lo, hi = 0, m - 1
-                    while hi - lo > 1:
-                        mid = (lo + hi) // 2
-                        if xv < knots[g0 + mid]:
-                            hi = mid
-                        else:
-                            lo = mid
-                    i = lo
-            t = xv - knots[g0 + i]
-            ci = g0 - s + i
-            t2 = t * t
-            t3 = t2 * t
-            for j in range(nm):
-                W[n, k, j] = ((coef[3, ci, j] + coef[2, ci, j] * t) + coef[1, ci, j] * t2) + coef[0, ci, j] * t3
-                dW[n, k, j] = (coef[2, ci, j] + coef[1, ci, j] * t * 2.0) + coef[0, ci, j] * t2 * 3.0
+            nodes.append((g, W.T, dW.T))
+        super().__init__(modes.bridge.supports, nodes)
 
 
 def initial_table(bridge, modes, initial, step):
@@ -262,14 +143,14 @@ def profile_table(bridge, modes, road, initial, w0_table=None):
     """
     if w0_table is None:
         w0_table = initial_table(bridge, modes, initial, profile_step(road))
-    splines = []
+    nodes = []
     for g, inner, w0, dw0 in w0_table:
         if road is not None:
             rf = getattr(road, "fast", road)
             w0 = w0 + rf(g)
             dw0 = dw0 + rf(inner, 1)
-        splines.append(CubicHermiteSpline(g, w0, dw0))
-    return HermiteTable(bridge.supports, splines)
+        nodes.append((g, w0, dw0))
+    return HermiteTable(bridge.supports, nodes)
 
 
 class Precomputation:

@@ -50,7 +50,6 @@ import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.interpolate import CubicHermiteSpline
 
 from .checks import check_choice, check_number, check_seed
 
@@ -215,6 +214,8 @@ class RoadProfile:
             dr = (M * np.fft.ifft(c * 2j * np.pi * np.arange(M) * dn)).real
             xg, r, dr = np.append(xg, self.length), np.append(r, r[0]), np.append(dr, dr[0])
             win, dwin = self._window(xg), self._window(xg, 1)
+            from scipy.interpolate import CubicHermiteSpline      # here: import bvi_lib does not need it
+
             object.__setattr__(self, "_interp", CubicHermiteSpline(xg, r * win, dr * win + r * dwin))
         x = np.atleast_1d(np.asarray(x, dtype=float))
         inside = (x >= 0) & (x <= self.length)

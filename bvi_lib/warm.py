@@ -25,7 +25,7 @@ import warnings
 
 from . import newmark
 from .bridge import Bridge
-from .precompute import hermite_fill
+from .hermite import hermite_fill
 from .simulate import simulate
 from .vehicles import QuarterCar
 

@@ -239,11 +239,13 @@ def test_precomputation_cache_builds_once_per_bridge():
 
 
 def _scipy_spans(table, x):
-    """The former evaluation of a HermiteTable: scipy's PPoly of each span on the points of that span."""
-    span = np.clip(np.searchsorted(table.edges, x, side="right") - 1, 0, len(table.splines) - 1)
-    shape = (x.size,) + table.splines[0].c.shape[2:]
+    """The former evaluation of a HermiteTable: scipy's CubicHermiteSpline of each span on its points."""
+    from scipy.interpolate import CubicHermiteSpline
+    splines = [CubicHermiteSpline(*span) for span in table.nodes]
+    span = np.clip(np.searchsorted(table.edges, x, side="right") - 1, 0, len(splines) - 1)
+    shape = (x.size,) + splines[0].c.shape[2:]
     W, dW = np.zeros(shape), np.zeros(shape)
-    for s, sp in enumerate(table.splines):
+    for s, sp in enumerate(splines):
         m = span == s
         W[m], dW[m] = sp(x[m]), sp(x[m], 1)
     return W, dW
@@ -252,15 +254,15 @@ def _scipy_spans(table, x):
 def _awkward_points(bridge, table, rng):
     """Random points, every grid node, both sides of the inner support, the ends, a little beyond."""
     L = bridge.length
-    nodes = np.concatenate([sp.x for sp in table.splines])
+    nodes = np.concatenate([span[0] for span in table.nodes])
     return np.concatenate([rng.uniform(0.0, L, 5000), nodes, [0.0, 18.0, L, np.nextafter(18.0, 0.0),
                                                               np.nextafter(18.0, L), -1e-3, L + 1e-3]])
 
 
 @pytest.mark.parametrize("method,n_modes", [("ritz", 10), ("fe", 40)])
 def test_compiled_mode_tables_are_bitwise_scipy(method, n_modes):
-    """HermiteTable (compiled, the mode tables of every run) against scipy's PPoly evaluation per
-    span (the former path): the same bits from __call__ (points in random order, every grid node,
+    """HermiteTable (coefficients in numpy, evaluated compiled: the mode tables of every run) against
+    scipy's CubicHermiteSpline per span (the former path): the same bits from __call__ (points in random order, every grid node,
     both sides of the inner support, the ends, slightly beyond) and from fill (axle tables: two axles
     3 m apart moving on; untouched off the bridge)."""
     from bvi_lib.precompute import ModeTable
