@@ -1,5 +1,19 @@
 """``python3 -m bvi_lib bench``: timing figures (printed, never asserted).
 
+Every section starts with the machine (CPU model, cores) and the load
+average at that moment: a figure means nothing without them, and figures
+compare only within one run.
+
+The cold-start section runs a first crossing in a new process on a copy of
+the package without caches (no numba cache, no bytecode: a fresh clone),
+then again with the caches that run left (as after ``python3 -m bvi_lib warm``).  The
+reuse section compares a run given a :class:`~bvi_lib.Precomputation`, a
+plain :class:`~bvi_lib.ModalBasis` and ``n_modes`` only against the time of
+the compiled kernel inside it, and the kernel against a naive loop that
+assembles and solves the dense coupled system at every step (the
+yardstick, :func:`naive_coupled`).  The convoy section gives the cost per
+step for 1 to 20 axles.
+
 The vehicle-bridge table is the thesis's Chapter 3 case (Section 3.4.3.1,
 Fig. 3.10): 18 + 18 m, EI = 3.245e9 N m^2, m = 2052 kg/m, half-car at
 30 m/s, 10 Ritz modes, left-support settlement 0.072 m, both schemes, at the
@@ -13,20 +27,59 @@ time to resume after an interruption at 50 %.
 """
 from __future__ import annotations
 
+import contextlib
+import os
+import subprocess
+import sys
+import tempfile
 import time
 import warnings
 
 import numpy as np
 
-from . import cluster
+from . import cluster, newmark
 from .bridge import Bridge, Prestress
 from .road import RoadProfile
 from .sweep import sweep
 from .modal import modal_analysis
-from .precompute import Precomputation
-from .simulate import simulate
+from .precompute import Precomputation, clear_shared
+from .simulate import Convoy, initial_state, simulate
 from .statics import initial_deflection, static_deflection
 from .thesis.params import RITZ_FUNCTIONS, THESIS_HOURS, chapter3_bridge, chapter4_bridge, half_car, table_4_2_quarter_car
+from .vehicles import QuarterCar, as_systems
+
+
+def machine() -> str:
+    """``CPU model, n cores, load a / b / c`` (1, 5, 15 min) of this machine, now."""
+    model = "unknown CPU"
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as fh:
+            model = next((line.split(":", 1)[1].strip() for line in fh if line.startswith("model name")), model)
+    except OSError:
+        pass
+    load = " / ".join(f"{a:.1f}" for a in os.getloadavg()) if hasattr(os, "getloadavg") else "unknown"
+    return f"{model}, {os.cpu_count()} cores, load {load}"
+
+
+def _header(title: str) -> None:
+    print(f"\n{title}\n  [{machine()}]")
+
+
+@contextlib.contextmanager
+def kernel_timer():
+    """Record the wall time of every call of the coupled kernel inside the block: yields the list."""
+    times, kernel = [], newmark.run_coupled
+
+    def timed(*args):
+        t0 = time.perf_counter()
+        out = kernel(*args)
+        times.append(time.perf_counter() - t0)
+        return out
+    newmark.run_coupled = timed
+    try:
+        yield times
+    finally:
+        newmark.run_coupled = kernel
 
 
 def _best(fn, repeat):
@@ -76,7 +129,6 @@ def _monte_carlo_crossing():
 
 def sweep_section(n: int = 400, workers: int = 2) -> None:
     """Print the sweep figures (module docstring)."""
-    import tempfile
     crossing, interrupt = _monte_carlo_crossing()
     grid = {"seed": range(n)}
     print(f"\nSweep: {n}-crossing roughness Monte Carlo, chapter-4 quarter car (case 1, 10 m/s, class A, "
@@ -120,8 +172,6 @@ def sweep_section(n: int = 400, workers: int = 2) -> None:
 def identify_section() -> None:
     """Print the time of a drive-by posterior from 10 passes: cold (likelihood table simulated),
     warm from the disk cache (a new session) and warm in memory (a second call)."""
-    import tempfile
-
     from . import identify
     from .drive_by import base_model, bridge_map, road_map
 
@@ -152,8 +202,202 @@ def identify_section() -> None:
           f"{p.interval(0.95)[1]:.0f} %, truth 70 %)")
 
 
+_COLD_SCRIPT = """
+import time
+t0 = time.perf_counter()
+import bvi_lib as bvi
+t1 = time.perf_counter()
+bvi.simulate(bvi.thesis.chapter3_bridge(settlement={0: 0.072}), bvi.thesis.half_car(), speed=30.0, dt=1e-4)
+t2 = time.perf_counter()
+from bvi_lib.warm import KERNELS
+print(t1 - t0, t2 - t1, sum(sum(k.stats.cache_misses.values()) for k in KERNELS.values()))
+"""
+
+
+def cold_start_section() -> None:
+    """Print ``import bvi_lib``, the first crossing (chapter-3 half car, dt = 1e-4) and the whole
+    process, in a new process on a copy of the package without any cache (``bvi_lib/`` without its
+    ``__pycache__``, and ``data/``: a fresh clone), then again with the caches that run left."""
+    import shutil
+
+    import bvi_lib
+
+    root = os.path.dirname(os.path.dirname(os.path.abspath(bvi_lib.__file__)))
+    _header("Cold start: a new process imports bvi_lib and runs one chapter-3 crossing (dt = 1e-4)")
+    with tempfile.TemporaryDirectory() as tmp:
+        shutil.copytree(os.path.join(root, "bvi_lib"), os.path.join(tmp, "bvi_lib"),
+                        ignore=shutil.ignore_patterns("__pycache__"))
+        shutil.copytree(os.path.join(root, "data"), os.path.join(tmp, "data"))
+        env = {k: v for k, v in os.environ.items() if k not in ("NUMBA_CACHE_DIR", "PYTHONPYCACHEPREFIX")}
+        env["PYTHONPATH"] = tmp
+        for label in ("no caches (a fresh clone)", "caches from that run (after warm)"):
+            t0 = time.perf_counter()
+            done = subprocess.run([sys.executable, "-c", _COLD_SCRIPT], env=env, capture_output=True, text=True,
+                                  timeout=900, check=True, cwd=tmp)
+            whole = time.perf_counter() - t0
+            imp, first, compiled = done.stdout.split()
+            print(f"  {label:<34} import {float(imp):6.2f} s  first crossing {float(first):6.2f} s  "
+                  f"whole process {whole:6.2f} s  ({int(compiled)} functions compiled)")
+
+
+def naive_coupled(omega2, cb, Mv, Cv, Kv, A, kc, cc, Ws, phi, dphi, u0, du0, v, kn, X0, Xd0, Xdd0):
+    """The yardstick: assemble the dense coupled system and solve it at every step (numpy, no
+    elimination, no Woodbury), the Newmark average-acceleration update in total form.
+
+    Unknowns ``X = [q, Z]`` (n_modes + n_dof).  At step n, with ``phi_k, dphi_k`` the mode values
+    and slopes under axle k and ``a_k`` its row of A (:mod:`bvi_lib.newmark`)::
+
+        M = diag(I, Mv)
+        C = [[diag(cb) + sum cc phi phi^T, -sum cc phi a^T], [-sum cc a phi^T, Cv]]
+        K = [[diag(omega2) + sum phi (kc phi + v cc dphi)^T, -sum kc phi a^T],
+             [-sum a (kc phi + v cc dphi)^T, Kv]]
+        F = [-sum phi (kc u0 + cc du0 + Ws), sum a (kc u0 + cc du0)]
+
+    ``kn`` are the Newmark constants (:func:`bvi_lib.newmark.newmark_constants`).  The same code
+    runs as plain numpy and compiled by numba (:func:`naive_compiled`).
+    Returns the modal coordinates q, shape (n_steps, n_modes).
+    """
+    ns, na, nb = phi.shape
+    nv = Mv.shape[0]
+    n = nb + nv
+    a0, a1, a2, a3, a4, a5, g0, g1 = kn[0], kn[1], kn[2], kn[3], kn[4], kn[5], kn[6], kn[7]
+    M = np.zeros((n, n))
+    M[:nb, :nb] = np.eye(nb)
+    M[nb:, nb:] = Mv
+    x, xd, xdd = X0.copy(), Xd0.copy(), Xdd0.copy()
+    q = np.zeros((ns, nb))
+    q[0] = x[:nb]
+    for i in range(1, ns):
+        C = np.zeros((n, n))
+        K = np.zeros((n, n))
+        F = np.zeros(n)
+        C[:nb, :nb] = np.diag(cb)
+        K[:nb, :nb] = np.diag(omega2)
+        C[nb:, nb:] = Cv
+        K[nb:, nb:] = Kv
+        for k in range(na):
+            p, dp, a = phi[i, k], dphi[i, k], A[k]
+            beta = kc[k] * p + v * cc[k] * dp
+            C[:nb, :nb] += cc[k] * np.outer(p, p)
+            C[:nb, nb:] -= cc[k] * np.outer(p, a)
+            C[nb:, :nb] -= cc[k] * np.outer(a, p)
+            K[:nb, :nb] += np.outer(p, beta)
+            K[:nb, nb:] -= kc[k] * np.outer(p, a)
+            K[nb:, :nb] -= np.outer(a, beta)
+            ext = kc[k] * u0[i, k] + cc[k] * du0[i, k]
+            F[:nb] -= p * (ext + Ws[k])
+            F[nb:] += a * ext
+        y1 = a0 * x + a2 * xd + a3 * xdd
+        y2 = a1 * x + a4 * xd + a5 * xdd
+        x_new = np.linalg.solve(K + a0 * M + a1 * C, F + M @ y1 + C @ y2)
+        acc = a0 * (x_new - x) - a2 * xd - a3 * xdd
+        xd = xd + g0 * xdd + g1 * acc
+        xdd = acc
+        x = x_new
+        q[i] = x[:nb]
+    return q
+
+
+_NAIVE_COMPILED = []
+
+
+def naive_compiled():
+    """:func:`naive_coupled` compiled by numba (cached on disk like the kernels)."""
+    if not _NAIVE_COMPILED:
+        from numba import njit
+
+        _NAIVE_COMPILED.append(njit(cache=True)(naive_coupled))
+    return _NAIVE_COMPILED[0]
+
+
+def _kernel_inputs(bridge, car, speed, dt, pre):
+    """What the coupled kernel of a crossing receives (the stages of :func:`bvi_lib.simulate`)."""
+    from .simulate import axle_tables, time_grid
+
+    convoy = Convoy.of(as_systems([car]), 10.0)
+    t, x, on = time_grid(bridge.length, convoy, speed, dt, 0.0, pre.modes.n_modes)
+    phi, dphi, u0, du0 = axle_tables(pre, None, "exact", x, on, speed, dt, convoy.offsets)
+    X0, Xd0, Xdd0 = initial_state(convoy, pre.modes.n_modes, phi[0], u0[0], du0[0])
+    return convoy, phi, dphi, u0, du0, X0, Xd0, Xdd0
+
+
+def reuse_section() -> None:
+    """Print a crossing given a Precomputation, a plain ModalBasis and n_modes only, against the
+    kernel inside it; then the kernel against :func:`naive_coupled` at dt = 1e-5."""
+    bridge = chapter3_bridge(settlement={0: 0.072})
+    car = half_car()
+    _header("Reuse: chapter-3 half car at 30 m/s, coupled scheme; a run (best of 5) against the kernel inside it")
+    print(f"  {'modes':<18} {'dt [s]':>7} {'Precomputation':>15} {'ModalBasis':>11} {'n_modes only':>13} "
+          f"{'kernel':>9} {'ModalBasis / kernel':>20}")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        for n_modes, method, dt in ((10, "ritz", 1e-4), (10, "ritz", 1e-5), (40, "fe", 1e-5)):
+            clear_shared()
+            basis = modal_analysis(bridge, n_modes, method)
+            pre = Precomputation(basis)
+            figures = []
+            with kernel_timer() as kt:
+                for kw in (dict(modes=pre), dict(modes=basis), dict(n_modes=n_modes, method=method)):
+                    simulate(bridge, car, 30.0, dt=dt, **kw)
+                    figures.append(_best(lambda: simulate(bridge, car, 30.0, dt=dt, **kw), 5))
+                kernel = min(kt)                         # the best kernel time among those runs
+            print(f"  {f'{n_modes} {method}':<18} {dt:7.0e} {1e3 * figures[0]:12.1f} ms {1e3 * figures[1]:8.1f} ms "
+                  f"{1e3 * figures[2]:10.1f} ms {1e3 * kernel:6.1f} ms {figures[1] / kernel:19.2f}x")
+        clear_shared()
+        dt, n_naive = 1e-5, 20000
+        pre = Precomputation(modal_analysis(bridge, 10))
+        convoy, phi, dphi, u0, du0, X0, Xd0, Xdd0 = _kernel_inputs(bridge, car, 30.0, dt, pre)
+        omega2, cb = pre.modes.omega ** 2, 2 * bridge.zeta * pre.modes.omega
+        head = [np.ascontiguousarray(a[:n_naive]) for a in (phi, dphi, u0, du0)]
+        args = (omega2, cb, convoy.M, convoy.C, convoy.K, convoy.A, convoy.kc, convoy.cc, convoy.Ws, *head, 30.0,
+                newmark.newmark_constants(dt), X0, Xd0, Xdd0)
+        t0 = time.perf_counter()
+        q_numpy = naive_coupled(*args)
+        t_numpy = (time.perf_counter() - t0) / n_naive
+        compiled = naive_compiled()
+        compiled(*args)                                    # compiled (or loaded from the cache) here
+        t_compiled = _best(lambda: compiled(*args), 3) / n_naive
+        q_compiled = compiled(*args)
+        with kernel_timer() as kt:
+            res = simulate(bridge, car, 30.0, dt=dt, modes=pre)
+            for _ in range(2):
+                simulate(bridge, car, 30.0, dt=dt, modes=pre)
+        t_kernel = min(kt) / res.n_steps
+        scale = np.abs(res.q[:n_naive]).max()
+        diff = max(np.abs(q_numpy - res.q[:n_naive]).max(), np.abs(q_compiled - res.q[:n_naive]).max()) / scale
+    n = phi.shape[2] + convoy.n_dof
+    print(f"\n  the kernel against a naive loop that assembles and solves the dense {n} x {n} system at every step "
+          f"(bench.naive_coupled; dt = 1e-5, first {n_naive} of {res.n_steps} steps; the same q within {diff:.1e}):")
+    print(f"  {'naive loop, numpy':<30} {1e6 * t_numpy:9.2f} us/step")
+    print(f"  {'naive loop, compiled (numba)':<30} {1e6 * t_compiled:9.2f} us/step")
+    print(f"  {'coupled kernel (whole run)':<30} {1e6 * t_kernel:9.3f} us/step   {t_numpy / t_kernel:6.0f}x the numpy "
+          f"loop, {t_compiled / t_kernel:5.1f}x the compiled one")
+
+
+def convoy_section() -> None:
+    """Print the cost per step of convoys of 1 to 20 quarter cars (one axle each) on the chapter-3 bridge."""
+    bridge = chapter3_bridge(settlement={0: 0.072})
+    pre = Precomputation(modal_analysis(bridge, 10))
+    _header("Convoys: 1-20 quarter cars (1000 kg, 4e5 N/m, 10 m apart) at 20 m/s, dt = 1e-4, 10 Ritz modes, "
+            "coupled; best of 3")
+    print(f"  {'axles':>5} {'steps':>7} {'run [ms]':>9} {'kernel [ms]':>12} {'kernel per step [us]':>21}")
+    per_step = {}
+    for n in (1, 2, 5, 10, 20):
+        cars = [QuarterCar(1000.0, 4e5)] * n
+        with kernel_timer() as kt:
+            res = simulate(bridge, cars, 20.0, dt=1e-4, modes=pre)
+            run = _best(lambda: simulate(bridge, cars, 20.0, dt=1e-4, modes=pre), 3)
+        kernel = min(kt)
+        per_step[n] = kernel / res.n_steps
+        print(f"  {n:5d} {res.n_steps:7d} {1e3 * run:9.1f} {1e3 * kernel:12.1f} {1e6 * per_step[n]:21.3f}")
+    print(f"  growth of the kernel's cost per step from 10 to 20 axles: n^{np.log2(per_step[20] / per_step[10]):.2f}")
+
+
 def main() -> int:
-    print("bvi_lib benchmark (best of several runs, this machine; numba loop is single-threaded)\n")
+    print("bvi_lib benchmark (best of several runs, this machine; numba loop is single-threaded)")
+    print(f"  [{machine()}]\n")
+    cold_start_section()
+    print()
     rows = _bridge_rows()
     width = max(len(r[0]) for r in rows)
     for name, t in rows:
@@ -165,15 +409,15 @@ def main() -> int:
         warnings.simplefilter("ignore", UserWarning)     # dt = 1e-3 is coarse for mode 10, as in the thesis
         simulate(bridge, car, 30.0, dt=1e-3)             # JIT warm-up (compiled code is cached on disk)
         simulate(bridge, car, 30.0, dt=1e-3, scheme="iterative")
-        print("\nChapter 3 case: 18 + 18 m, half-car at 30 m/s, 10 Ritz modes, left support settled 0.072 m")
+        _header("Chapter 3 case: 18 + 18 m, half-car at 30 m/s, 10 Ritz modes, left support settled 0.072 m")
         print("  cold = new bridge (modal analysis + interpolation tables + run); warm = modes reused (sweeps)")
         print(f"  {'scheme':<10} {'dt [s]':>8} {'steps':>7} {'cold [ms]':>10} {'warm [ms]':>10} "
               f"{'steps/s':>10} {'thesis':>7} {'speed-up':>10}")
         for scheme in ("coupled", "iterative"):
             for dt in (1e-3, 1e-4, 1e-5):
                 rep = 3 if dt < 1e-4 else 7
-                cold = _best(lambda: simulate(chapter3_bridge(settlement={0: 0.072}), car, 30.0, dt=dt,
-                                              scheme=scheme), rep)
+                cold = _best(lambda: (clear_shared(), simulate(chapter3_bridge(settlement={0: 0.072}), car, 30.0,
+                                                               dt=dt, scheme=scheme)), rep)
                 modes = Precomputation(modal_analysis(bridge, 10))   # tables reused, as in sweeps
                 simulate(bridge, car, 30.0, dt=dt, scheme=scheme, modes=modes)
                 warm = _best(lambda: simulate(bridge, car, 30.0, dt=dt, scheme=scheme, modes=modes), rep)
@@ -181,6 +425,10 @@ def main() -> int:
                 hours = THESIS_HOURS[dt]
                 print(f"  {scheme:<10} {dt:8.0e} {n:7d} {1e3 * cold:10.1f} {1e3 * warm:10.1f} "
                       f"{n / warm:10.3g} {hours:5.1f} h {hours * 3600 / cold:10.3g}x")
+    reuse_section()
+    convoy_section()
+    print(f"\n  [{machine()}]", end="")
     sweep_section()
+    print(f"\n  [{machine()}]", end="")
     identify_section()
     return 0
