@@ -1,4 +1,4 @@
-"""Command line: ``python3 -m bvi_lib reproduce`` | ``python3 -m bvi_lib bench``."""
+"""Command line: ``python3 -m bvi_lib reproduce`` | ``python3 -m bvi_lib bench`` | ``python3 -m bvi_lib warm``."""
 from __future__ import annotations
 
 import argparse
@@ -22,8 +22,9 @@ def main(argv=None) -> int:
                      help="seconds to wait while another run uses the same --output (default: $BVI_LOCK_TIMEOUT "
                           "or 3600; 0: fail at once, exit code 3)")
     sub.add_parser("bench", help="print timing figures of the core computations and of sweeps")
+    sub.add_parser("warm", help="compile the time-stepping kernels once into numba's disk cache (bvi_lib.warm)")
     args = parser.parse_args(argv)
-    # each command imports only what it runs (bench needs no papermill, reproduce no numba warm-up)
+    # each command imports only what it runs (bench and warm need no papermill)
     if args.command == "reproduce":
         from .reproduce import reproduce
 
@@ -34,6 +35,11 @@ def main(argv=None) -> int:
             where = f" {exc.filename}" if getattr(exc, "filename", None) else ""
             rep.exit(1, f"{rep.prog}: error: cannot write{where}: {exc.strerror or exc}; choose a writable "
                         f"folder with --output (default: output/)\n")
+    if args.command == "warm":
+        from .warm import warm
+
+        warm()
+        return 0
     from .bench import main as bench
 
     return bench()

@@ -3,22 +3,29 @@
 :func:`bvi_lib.simulate` evaluates, at the axle positions of every step, the
 mode shapes and their slopes and the road the tires meet (initial
 deflection + roughness).  These are tabulated once on fine grids and
-interpolated with cubic Hermite splines (values and slopes at the nodes).
+interpolated with cubic Hermite splines (values and slopes at the nodes),
+evaluated compiled (:class:`HermiteTable`).
 
 :class:`Precomputation` holds them explicitly for one modal basis: build it
 once and pass it as ``simulate(..., modes=pre)`` to reuse the tables across
-runs (sweeps); a plain :class:`~bvi_lib.modal.ModalBasis` builds fresh ones.
-Nothing is stored on the modal basis itself.  :class:`PrecomputationCache`
-keeps one per bridge for studies and panels that revisit bridges.
+runs (sweeps).  Without one, :func:`bvi_lib.simulate` takes its tables from
+:func:`shared_precomputation`, which keeps the last :data:`KEEP_BASES` (one per
+modal basis passed, or per bridge and basis settings when it computes the modes
+itself), so that repeated calls with a plain :class:`~bvi_lib.modal.ModalBasis`
+or with ``n_modes`` only reuse them too.  Nothing is stored on the modal basis
+itself.  :class:`PrecomputationCache` keeps one per bridge, unbounded, for
+studies and panels that revisit bridges.
 
 Units: m; displacements upward positive.
 """
 from __future__ import annotations
 
+from collections import OrderedDict
+
 import numpy as np
-from scipy.interpolate import CubicHermiteSpline
 
 from .bridge import G
+from .hermite import HermiteTable
 from .modal import ModalBasis, modal_analysis
 from .road import RoadProfile, ShiftedProfile
 from .statics import beam_column_deflection, initial_deflection
@@ -35,6 +42,10 @@ KEEP_AXLE_BYTES = 64 * 2**20
 #: Road tables kept per basis (the oldest is dropped): a Monte Carlo meets a new road each run.
 KEEP_PROFILES = 16
 
+#: Precomputations kept by :func:`shared_precomputation` (the least recently used is dropped).
+#: Each holds at most one axle table (:data:`KEEP_AXLE_BYTES`) and :data:`KEEP_PROFILES` road tables.
+KEEP_BASES = 4
+
 
 def _span_grids(bridge, step=_GRID_STEP):
     """Per span: uniform grid nodes including both supports, spacing <= step."""
@@ -46,37 +57,26 @@ def _span_grids(bridge, step=_GRID_STEP):
     return grids
 
 
-class ModeTable:
+class ModeTable(HermiteTable):
     """Cubic-Hermite tables of the mode shapes, one per span (1 cm grid).
 
     Calling it with positions x, shape (n_x,), returns ``W, W'`` each of
     shape (n_x, n_modes): the mass-normalised modes and their slopes
     (error ~ (h k)^4 / 384, below 1e-8 relative for the tenth mode of an
-    18 m span).
+    18 m span).  :meth:`fill` writes the axle tables of a run in place.
+    Evaluating compiled (:class:`HermiteTable`) instead of through scipy
+    took the axle tables of 40 modes at dt = 1e-5 (2 x 87 MB) 3.4x faster.
     """
 
     def __init__(self, modes: ModalBasis):
         L = modes.bridge.length
-        self.edges = modes.bridge.supports
-        self.splines = []
+        nodes = []
         for g in _span_grids(modes.bridge):
             inner = np.clip(g, g[0] + 1e-9 * L, g[-1] - 1e-9 * L)   # one-sided slopes at hinges
             W, dW = modes.shapes(inner, (0, 1))
             W[:, [0, -1]] = modes.shapes(g[[0, -1]])
-            self.splines.append(CubicHermiteSpline(g, W.T, dW.T))
-
-    def __call__(self, x):
-        """W(x), W'(x): each (n_x, n_modes)."""
-        x = np.asarray(x, dtype=float)
-        span = np.clip(np.searchsorted(self.edges, x, side="right") - 1, 0, len(self.splines) - 1)
-        nm = self.splines[0].c.shape[-1]
-        W, dW = np.zeros((x.size, nm)), np.zeros((x.size, nm))
-        for s, sp in enumerate(self.splines):
-            m = span == s
-            if np.any(m):
-                W[m] = sp(x[m])
-                dW[m] = sp(x[m], 1)
-        return W, dW
+            nodes.append((g, W.T, dW.T))
+        super().__init__(modes.bridge.supports, nodes)
 
 
 def initial_table(bridge, modes, initial, step):
@@ -138,31 +138,19 @@ def profile_table(bridge, modes, road, initial, w0_table=None):
 
     Returns
     -------
-    callable x -> (u, du/dx), each of shape (n_x,) (m, upward positive)
+    HermiteTable
+        Callable x -> (u, du/dx), each of shape (n_x,) (m, upward positive).
     """
     if w0_table is None:
         w0_table = initial_table(bridge, modes, initial, profile_step(road))
-    splines = []
+    nodes = []
     for g, inner, w0, dw0 in w0_table:
         if road is not None:
             rf = getattr(road, "fast", road)
             w0 = w0 + rf(g)
             dw0 = dw0 + rf(inner, 1)
-        splines.append(CubicHermiteSpline(g, w0, dw0))
-    edges = bridge.supports
-
-    def table(x):
-        x = np.asarray(x, dtype=float)
-        span = np.clip(np.searchsorted(edges, x, side="right") - 1, 0, len(splines) - 1)
-        u, du = np.zeros(x.size), np.zeros(x.size)
-        for s, sp in enumerate(splines):
-            m = span == s
-            if np.any(m):
-                u[m] = sp(x[m])
-                du[m] = sp(x[m], 1)
-        return u, du
-
-    return table
+        nodes.append((g, w0, dw0))
+    return HermiteTable(bridge.supports, nodes)
 
 
 class Precomputation:
@@ -234,9 +222,7 @@ class Precomputation:
         ns, na = x.shape
         phi = np.zeros((ns, na, self.modes.n_modes))
         dphi = np.zeros_like(phi)
-        for k in range(na):
-            m = on[:, k]
-            phi[m, k], dphi[m, k] = self.mode_table(x[m, k])
+        self.mode_table.fill(x, on, phi, dphi)
         phi.flags.writeable = dphi.flags.writeable = False
         if 2 * phi.nbytes <= KEEP_AXLE_BYTES:
             self._axles = (key, (phi, dphi))
@@ -273,3 +259,44 @@ class PrecomputationCache:
 
     def __len__(self) -> int:
         return len(self._built)
+
+
+#: The Precomputations kept by :func:`shared_precomputation`, least recently used first (read it, do not edit it).
+SHARED: "OrderedDict[tuple, Precomputation]" = OrderedDict()
+
+
+def shared_precomputation(bridge, n_modes: int = 10, method: str = "ritz", n_functions: int | None = None,
+                          n_elements: int | None = None, modes: ModalBasis | None = None) -> Precomputation:
+    """The tables :func:`bvi_lib.simulate` uses when it is given no :class:`Precomputation`.
+
+    Given `modes`, the Precomputation of that very basis object (keyed by identity);
+    otherwise the one of ``modal_analysis(bridge, n_modes, method, n_functions,
+    n_elements)``, keyed by ``repr(bridge)`` and those settings (a bridge is a frozen
+    value object: equal parameters, equal modes), so the modal analysis itself is
+    done once.  The last :data:`KEEP_BASES` are kept, most recently used first.
+
+    Returns
+    -------
+    Precomputation
+    """
+    if modes is not None:
+        if not isinstance(modes, ModalBasis):
+            raise TypeError("modes must be a ModalBasis (from bvi_lib.modal_analysis) or a Precomputation, "
+                            f"got {type(modes).__name__}")
+        key = ("basis", id(modes))           # the entry holds `modes`: its id is not reused while kept
+    else:
+        key = ("bridge", repr(bridge), n_modes, method, n_functions, n_elements)
+    pre = SHARED.get(key)
+    if pre is None or (modes is not None and pre.modes is not modes):
+        pre = Precomputation(modes if modes is not None else
+                             modal_analysis(bridge, n_modes, method, n_functions=n_functions, n_elements=n_elements))
+        SHARED[key] = pre
+        while len(SHARED) > KEEP_BASES:
+            SHARED.popitem(last=False)
+    SHARED.move_to_end(key)
+    return pre
+
+
+def clear_shared() -> None:
+    """Drop the tables kept by :func:`shared_precomputation` (to free their memory)."""
+    SHARED.clear()

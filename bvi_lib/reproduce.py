@@ -21,6 +21,10 @@ Never hangs
   does not start within ``BVI_KERNEL_START_TIMEOUT`` (default 120 s) as such.
 - Executed notebooks are stored without widget state (:func:`strip_widgets`).
 
+Before the first notebook the compiled kernels are built into numba's disk
+cache (:func:`bvi_lib.warm.warm`; a no-op when the cache is there), so that no
+notebook, parallel job or Dask worker compiles them again.
+
 Concurrency
 -----------
 ``-j N`` runs up to N notebooks at once, each in its own process (spawned,
@@ -297,6 +301,9 @@ def _run_locked(nb_dir: Path, out: Path, out_dir, only, parameters, timeout, in_
     if not notebooks:
         print(f"no notebooks found in {nb_dir}", file=sys.stderr)
         return 2
+    from .warm import warm        # the kernels compiled once, here, not in every notebook (bvi_lib.warm)
+
+    warm()
     failures = []
     jobs = []
     for nb in notebooks:
