@@ -45,7 +45,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.signal import czt
 
 from .checks import check_array, check_choice, check_number, check_positions, check_real
 from .statics import static_deflection
@@ -178,6 +177,7 @@ def _thesis_spectrum(a, dt, reference_dt):
     else:                                               # the same true lines, below this record's Nyquist
         df_true = 1.0 / (nfft * reference_dt)
         K = int(np.floor(0.5 / (dt * df_true) * (1 - 1e-12)))
+        from scipy.signal import czt      # here: import bvi_lib does not need scipy.signal
         X = czt(a, K + 1, np.exp(-2j * np.pi * df_true * dt), 1.0)
     A = 2.0 * np.abs(X) / a.size
     A[0] /= 2.0

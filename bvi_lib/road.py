@@ -444,6 +444,7 @@ class FunctionRoad(Road):
         else:
             dr = _sample(slope, grid, "the road's slope function", 1)
         self._grid, self._r, self._dr = grid, r, dr
+        from scipy.interpolate import CubicHermiteSpline      # here: import bvi_lib does not need it
         self._interp = CubicHermiteSpline(grid, r, dr)
         h = hashlib.sha256(repr(("FunctionRoad", self.length, self.spacing, self.kinked)).encode())
         for a in (grid, r, dr):

@@ -38,7 +38,6 @@ import io
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from .cache import write_atomic
 from .checks import check_choice, check_real
@@ -99,6 +98,7 @@ class MeasuredRoad(Road):
         self.length = float(x[-1] - self.start)
         self.sampling = float(dx.max())
         self.spacing = float(dx.min())
+        from scipy.interpolate import CubicSpline      # here: import bvi_lib does not need it
         self._spline = CubicSpline(x, r) if interpolation == "cubic" else None
         self.kinked = interpolation == "linear"
         h = hashlib.sha256(repr(("MeasuredRoad", self.start, self.interpolation)).encode())
