@@ -62,10 +62,12 @@ def base_tables(cache_dir=None, vehicle=None, setup=None, n_road: int = 16, seed
 
 
 def make_passes(bridge: Bridge, n: int, seed, setup: PassSetup | None = None, car: QuarterCar = BASE_CAR) -> list:
-    """`n` passes of `car` over `bridge` on fresh roads, roads and noise from ``SeedSequence(seed)``'s children."""
+    """`n` passes of `car` over `bridge` on fresh roads, roads and noise from the children of `seed`
+    (a ``SeedSequence``, or the entropy of one)."""
     setup = setup or base_setup()
     pre = Precomputation(modal_analysis(bridge, setup.n_modes))
-    return [setup.simulate_pass(bridge, car, s, tables=pre) for s in np.random.SeedSequence(seed).spawn(int(n))]
+    root = seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(seed)
+    return [setup.simulate_pass(bridge, car, s, tables=pre) for s in root.spawn(int(n))]
 
 
 def _posterior(recs, tables, bridge_of, **kw):
@@ -98,7 +100,8 @@ def unimodality(tables, truths=(0.0, 20.0, 40.0, 53.0, 60.0, 80.0, 100.0, 120.0,
     return out
 
 
-def fit_cases(tables, undamped_tables, n_cases: int = 10, n_passes: int = 10, seed: int = 6160) -> pd.DataFrame:
+def fit_cases(tables, undamped_tables, n_cases: int = 10, n_passes: int = 10, seed: int = 6160,
+              progress=None) -> pd.DataFrame:
     """How often the fit check flags (p < 0.01) each case, and the camber level's coverage.
 
     Cases: as modelled; class-B road data (estimator: A); a damped car (the base car, zeta = 0.16)
@@ -111,20 +114,22 @@ def fit_cases(tables, undamped_tables, n_cases: int = 10, n_passes: int = 10, se
              "damped car fitted as undamped": (eff, base_setup(), undamped_tables, eff),
              "geometric bridge, effective estimator": (geo, base_setup(), tables, eff),
              "geometric bridge, estimator averaging the hypotheses": (geo, base_setup(), tables, HYPOTHESIS_MAPS)}
-    rows = []
-    for i, (name, (truth_map, setup, tab, estimator)) in enumerate(cases.items()):
-        flags, hits, err = [], [], []
-        for j in range(n_cases):
-            ss = np.random.SeedSequence([seed, i if i < 4 else 3, j])          # the last case: the same data as the 4th
-            lv = float(np.random.default_rng(ss.spawn(1)[0]).uniform(10.0, 130.0))
-            bridge = truth_map(lv)
-            post = _posterior(make_passes(bridge, n_passes, [seed, i if i < 4 else 3, j, 1], setup), tab, estimator)
-            k = camber_level(bridge, REFERENCE)
-            lo, hi = post.camber.interval(0.95)
-            flags.append(post.flagged)
-            hits.append(lo <= k <= hi)
-            err.append(post.camber.mean - k)
-        rows.append((name, np.mean(flags), np.mean(hits), np.mean(err)))
+    specs = list(cases.values())
+
+    def one(i, j):
+        data = min(i, 3)                                  # the averaging case reads the 4th case's data
+        truth_map, setup, tab, estimator = specs[i]
+        ss = np.random.SeedSequence([seed, data, j])
+        lv = float(np.random.default_rng(ss.spawn(1)[0]).uniform(10.0, 130.0))
+        bridge = truth_map(lv)
+        post = _posterior(make_passes(bridge, n_passes, [seed, data, j, 1], setup), tab, estimator)
+        k = camber_level(bridge, REFERENCE)
+        lo, hi = post.camber.interval(0.95)
+        return np.array([post.flagged, lo <= k <= hi, post.camber.mean - k], dtype=float)
+
+    res = sweep(one, {"i": range(len(specs)), "j": range(n_cases)}, desc="fit check cases", progress=progress)
+    R = np.array([r["result"] for r in res]).reshape(len(specs), n_cases, 3)
+    rows = [(name, *R[i].mean(axis=0)) for i, name in enumerate(cases)]
     return pd.DataFrame(rows, columns=["case", "flagged", "camber coverage", "camber bias [points]"]).set_index("case")
 
 
