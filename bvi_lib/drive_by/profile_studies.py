@@ -148,18 +148,11 @@ def detectability(cache_dir=None, classes=("A", "B"), speeds=(10.0, 20.0), magni
             setup = base_setup(speed=float(v), road_class=cls)
             tab = profile_tables(REFERENCE, BASE_CAR, setup, n_road=24, seed=2, cache_dir=cache_dir, progress=progress)
 
-            def one(s_mm, j, seed_sequence, setup=setup, tab=tab):
-                lv_seed, pass_seed = seed_sequence.spawn(2)
-                lv = float(np.random.default_rng(lv_seed).uniform(20.0, 120.0))
-                bridge = dataclasses.replace(bridge_of(lv), settlement={1: s_mm * 1e-3} if s_mm > 0 else {})
-                post = _posterior(make_passes(bridge, n_passes, pass_seed, setup), tab, bridge_of)
-                st = post.settlement
-                return np.array([st.p_support.get(1, 0.0), st.p_none, st.mean(1)])
-
+            one = _settlement_point(setup, tab, bridge_of, n_passes)
             res = sweep(one, {"s_mm": list(magnitudes_mm), "j": range(n_truths)}, seed=[seed, ord(cls), int(v)],
                         desc=f"settlement {cls} {v:g} m/s", progress=progress,
                         store=None if cache_dir is None else Path(cache_dir) / "sweeps",
-                        key={"tables": tab.settings, "n_passes": n_passes, "version": 1})
+                        key={"tables": tab.settings, "setup": setup.key(), "n_passes": n_passes, "version": 1})
             R = np.array([r["result"] for r in res]).reshape(len(magnitudes_mm), n_truths, 3)
             for i, s in enumerate(magnitudes_mm):
                 rows.append((cls, float(v), float(s), float(np.mean(R[i, :, 0] >= 0.95)), float(np.median(R[i, :, 0])),
@@ -167,6 +160,19 @@ def detectability(cache_dir=None, classes=("A", "B"), speeds=(10.0, 20.0), magni
     return pd.DataFrame(rows, columns=["class", "speed [m/s]", "settlement [mm]", "detected", "median P(centre)",
                                        "median P(none)", "mean estimate [mm]"]
                         ).set_index(["class", "speed [m/s]", "settlement [mm]"])
+
+
+def _settlement_point(setup, tab, bridge_of, n_passes):
+    """The detectability study's point function for one (class, speed): closes over its setup and tables
+    (described in the sweep's key)."""
+    def one(s_mm, j, seed_sequence):
+        lv_seed, pass_seed = seed_sequence.spawn(2)
+        lv = float(np.random.default_rng(lv_seed).uniform(20.0, 120.0))
+        bridge = dataclasses.replace(bridge_of(lv), settlement={1: s_mm * 1e-3} if s_mm > 0 else {})
+        post = _posterior(make_passes(bridge, n_passes, pass_seed, setup), tab, bridge_of)
+        st = post.settlement
+        return np.array([st.p_support.get(1, 0.0), st.p_none, st.mean(1)])
+    return one
 
 
 def smallest_detected(table: pd.DataFrame, rate: float = 0.8) -> pd.Series:
