@@ -350,3 +350,15 @@ def test_stale_temporaries_are_cleaned_young_ones_kept(tmp_path):
     os.utime(old, (t, t))
     bvi.cached(tmp_path / "c.npz", {"n": 1}, lambda: {"x": np.arange(3)})
     assert not old.exists() and young.exists()
+
+
+def test_a_closure_over_the_package_pickles_for_the_workers():
+    """The package module (a ModuleType subclass since the lazy imports) pickles by name, so a sweep's
+    lambda that uses ``bvi`` can be sent to Dask workers (cloudpickle) -- the README's sweep example."""
+    import pickle
+
+    import cloudpickle
+
+    f = lambda: bvi.simulate  # noqa: E731
+    assert pickle.loads(cloudpickle.dumps(f))() is bvi.simulate
+    assert pickle.loads(pickle.dumps(bvi)) is bvi
