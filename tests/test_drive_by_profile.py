@@ -187,8 +187,8 @@ def test_settlement_integral_matches_quadrature():
 @pytest.mark.slow
 def test_coverage_within_the_linear_gaussian_model_is_two_sided(known_tables):
     """Data drawn from the posterior's own model (Gaussian features about G theta): the 95 %
-    intervals of the camber level cover 90-99 % of 120 truths; an over-wide (x3 covariance) and an
-    over-narrow (/3) posterior fail the same check."""
+    intervals of the camber level cover 90-99 % of 120 truths; an over-wide (road covariance x9, i.e. x3
+    in standard deviation) and an over-narrow (/9) posterior fail the same check."""
     tab = known_tables
     C = posterior.road_covariance(tab)
     Lc = np.linalg.cholesky(C)
