@@ -679,11 +679,6 @@ def _settlement_marginal(w, sup, post_s, S_max, p_none) -> SettlementPosterior:
     return SettlementPosterior(float(w[0].sum()) if p_none > 0 else 0.0, p_sup, grid * 1e3, dens)
 
 
-__all__ = ["LEVELS", "FitWarning", "SpeedWarning", "BridgePriors", "SettlementPrior", "SettlementPosterior", "VehiclePosterior",
-           "DriveByPosterior", "camber_level", "profile_coefficients", "prior_states", "road_covariance", "approach_model", "drive_by_posterior",
-           "noise_std_of", "profile_posterior", "settlement_posterior", "hypothesis_probabilities"]
-
-
 # --- convenience: tables and posterior in one call -----------------------------------------
 
 def profile_posterior(passes, vehicle, setup, bridge_of, reference: Bridge | None = None,
@@ -725,3 +720,8 @@ def hypothesis_probabilities(passes, tables: ProfileTables, maps: dict, referenc
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)
         return drive_by_posterior(passes, tables, maps, reference, **kw).hypotheses
+
+
+__all__ = ["LEVELS", "FitWarning", "SpeedWarning", "BridgePriors", "SettlementPrior", "SettlementPosterior", "VehiclePosterior",
+           "DriveByPosterior", "camber_level", "profile_coefficients", "prior_states", "road_covariance", "approach_model", "drive_by_posterior",
+           "noise_std_of", "profile_posterior", "settlement_posterior", "hypothesis_probabilities"]

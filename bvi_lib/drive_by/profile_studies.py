@@ -24,8 +24,7 @@ from ..sweep import sweep
 from ..thesis.params import EI_G_CH4, M_CH4, MO_CH4, chapter4_bridge
 from ..vehicles import QuarterCar
 from .passes import PassSetup
-from .posterior import (BridgePriors, SettlementPrior, camber_level, drive_by_posterior, hypothesis_probabilities,
-                        profile_coefficients)
+from .posterior import camber_level, drive_by_posterior, hypothesis_probabilities, profile_coefficients
 from .robustness import BASE_CAR
 from .tables import VehiclePrior, profile_tables
 
@@ -221,5 +220,4 @@ def ridge(bridge_of=None, levels=np.arange(0.0, 141.0, 2.0), eccentricity=np.lin
 
 
 __all__ = ["REFERENCE", "HYPOTHESIS_MAPS", "internal_tendon_bridge", "base_setup", "base_tables", "make_passes",
-           "unimodality", "fit_cases", "detectability", "smallest_detected", "hypothesis_separation", "ridge",
-           "BridgePriors", "SettlementPrior"]
+           "unimodality", "fit_cases", "detectability", "smallest_detected", "hypothesis_separation", "ridge"]
