@@ -1,4 +1,4 @@
-"""Command line: ``python3 -m bvi_lib reproduce`` | ``python3 -m bvi_lib bench`` | ``python3 -m bvi_lib warm``."""
+"""Command line: ``python3 -m bvi_lib reproduce`` | ``python3 -m bvi_lib api`` | ``python3 -m bvi_lib bench`` | ``python3 -m bvi_lib warm``."""
 from __future__ import annotations
 
 import argparse
@@ -21,6 +21,9 @@ def main(argv=None) -> int:
     rep.add_argument("--lock-timeout", type=float, default=None,
                      help="seconds to wait while another run uses the same --output (default: $BVI_LOCK_TIMEOUT "
                           "or 3600; 0: fail at once, exit code 3)")
+    api = sub.add_parser("api", help="write the API reference (output/html/api/) from the docstrings (bvi_lib.api)")
+    api.add_argument("--output", help="output folder (default: output/); the pages go to OUTPUT/html/api/")
+    api.add_argument("--force", action="store_true", help="rebuild even if the sources did not change")
     sub.add_parser("bench", help="print timing figures of the core computations and of sweeps")
     sub.add_parser("warm", help="compile the time-stepping kernels once into numba's disk cache (bvi_lib.warm)")
     args = parser.parse_args(argv)
@@ -35,6 +38,17 @@ def main(argv=None) -> int:
             where = f" {exc.filename}" if getattr(exc, "filename", None) else ""
             rep.exit(1, f"{rep.prog}: error: cannot write{where}: {exc.strerror or exc}; choose a writable "
                         f"folder with --output (default: output/)\n")
+    if args.command == "api":
+        from .api import write_api
+        from .reproduce import ROOT
+
+        try:
+            print(f"API reference: {write_api(args.output or ROOT / 'output', force=args.force)}")
+        except OSError as exc:
+            where = f" {exc.filename}" if getattr(exc, "filename", None) else ""
+            api.exit(1, f"{api.prog}: error: cannot write{where}: {exc.strerror or exc}; choose a writable "
+                        f"folder with --output (default: output/)\n")
+        return 0
     if args.command == "warm":
         from .warm import warm
 

@@ -154,9 +154,12 @@ def write_failure(path, exc: OSError, kept: str) -> OSError:
     return type(exc)(exc.errno, f"could not write {path}: {reason}; {kept}")
 
 
-def write_atomic(path, write, kept: str = "the previous file, if any, is unchanged") -> Path:
+def write_atomic(path, write, kept: str = "the previous file, if any, is unchanged", mode: int | None = None) -> Path:
     """Create `path` atomically: ``write(fh)`` fills a temporary file in the same folder (binary),
     which is flushed, fsync-ed and renamed over `path`; on any failure the old file stays.
+
+    The file has the temporary's mode 0600 (private caches) unless `mode` is given (e.g. 0o644 for
+    web pages that a server running as another user must read), set before the rename.
 
     Raises
     ------
@@ -172,6 +175,8 @@ def write_atomic(path, write, kept: str = "the previous file, if any, is unchang
             write(fh)
             fh.flush()
             os.fsync(fh.fileno())
+        if mode is not None:
+            os.chmod(tmp, mode)
         os.replace(tmp, path)
     except OSError as exc:
         if tmp is not None:

@@ -5,7 +5,9 @@ Each notebook runs with kernel ``python3`` and cwd ``notebooks/``; its
 executed copy goes to ``<output>/notebooks/``.  Every :func:`bvi_lib.compare`
 call inside a notebook appends to ``<output>/report_items/<notebook>.jsonl``
 (through the ``BVI_REPORT_FILE`` environment variable), and the items of
-all notebooks are written to ``<output>/report.json`` and ``report.md``.
+all notebooks are written to ``<output>/report.json`` and ``report.md``; then
+the API reference (:mod:`bvi_lib.api`, ``<output>/html/api/``) and the web
+pages of the notebooks (:mod:`bvi_lib.webpages`, ``<output>/html/``).
 When ``--output`` is given, the notebooks' ``figure_dir`` and ``cache_dir``
 parameters (where a notebook declares them) are pointed inside it too.
 
@@ -64,6 +66,7 @@ import papermill as pm
 from nbclient.exceptions import CellTimeoutError, DeadKernelError
 
 from . import cluster
+from .api import write_api
 from .lock import LockTimeout, folder_lock
 from .panels import PANELS_ENV
 from .report import REPORT_ENV, write_report
@@ -338,6 +341,11 @@ def _run_locked(nb_dir: Path, out: Path, out_dir, only, parameters, timeout, in_
     jpath, mpath = write_report(items, out)
     n_in = sum(it["within"] for it in items)
     print(f"report: {n_in}/{len(items)} thesis numbers within tolerance -> {jpath}, {mpath}")
+    try:                                          # before the index, which links it when it is there
+        print(f"API reference: {write_api(out)}")
+    except Exception as exc:                      # noqa: BLE001 - the notebooks' pages are still written
+        print(f"API reference FAILED: {type(exc).__name__}: {exc}", file=sys.stderr)
+        failures.append(f"API reference (python3 -m bvi_lib api), {type(exc).__name__}: {exc}")
     index = write_site([out / "notebooks" / nb.name for nb in notebooks], out, items,
                        failed={f.split(",")[0] for f in failures}, listed=[p.name for p in sorted(nb_dir.glob("*.ipynb"))])
     print(f"web pages: {index}")

@@ -119,7 +119,9 @@ def chapter4_bridge(prestress_pct: float = 100.0, effective: bool = True, **kw) 
 #:
 #: Table 3.2 therefore is not an independent check of this model; Table 2.4
 #: (Chapter 2) is.  See data/README.md.
-THESIS_S1, THESIS_S2 = 3.2, 1.6
+THESIS_S1 = 3.2
+#: The other centre-of-gravity distance of the thesis half-car (m), s2 = s1 / 2: see :data:`THESIS_S1`.
+THESIS_S2 = 1.6
 
 
 def half_car(s1: float | None = None, s2: float | None = None) -> HalfCar:
@@ -152,13 +154,19 @@ THESIS_NLGEOM_FACTOR = 2.64
 #: 01): with zeta = 0 and the camber of Eq. (2.10) 23 of its 24 cells are
 #: within 15 % (largest error 16.2 %; 24/24, largest 11.3 %, with the exact
 #: camber), with Chapters 3-4's 0.02 two 10 m/s cells are 17-19 % low.
-CH2_DT, CH2_ZETA = 5e-5, 0.0
+CH2_DT = 5e-5
+#: Chapter 2's damping ratio (not stated by the thesis): 0, see :data:`CH2_DT`.
+CH2_ZETA = 0.0
 
 #: Hours the thesis's Matlab program took for one Chapter 3 crossing at each time step (Section 3.4.3.1, Fig. 3.10).
 THESIS_HOURS = {1e-3: 0.5, 1e-4: 3.0, 1e-5: 22.0}
 
-#: Chapter 3 (Section 3.4.3): points A and B (mid spans), settlement 0.2 % of L.
-CH3_POINT_A, CH3_POINT_B, CH3_SETTLEMENT = 9.0, 27.0, 0.072
+#: Chapter 3 (Section 3.4.3): point A, mid first span (m from the left end).
+CH3_POINT_A = 9.0
+#: Chapter 3 (Section 3.4.3): point B, mid second span (m from the left end).
+CH3_POINT_B = 27.0
+#: Chapter 3 (Section 3.4.3): the settlement, 0.2 % of L (m, downward positive).
+CH3_SETTLEMENT = 0.072
 SETTLEMENT_SUPPORT = {"No": None, "Left": 0, "Center": 1}
 
 #: Chapter 4.  The half-car speed of Section 4.4.3 is not stated; 20 m/s is used.
