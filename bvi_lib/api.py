@@ -27,6 +27,7 @@ are those of the existing pages (the stamp ``api/.source``, a
 """
 from __future__ import annotations
 
+import html
 import importlib
 import importlib.metadata
 import pkgutil
@@ -69,6 +70,31 @@ def fingerprint() -> str:
     return tree_fingerprint(_PACKAGE_DIR, TEMPLATES, versions)
 
 
+def index_page(docstrings: dict) -> str:
+    """The reference's ``index.html``: every module (dotted name -> its docstring) with the first paragraph
+    of its docstring, indented by depth.  (pdoc's own index only redirects to ``bvi_lib.html``, whose list
+    of submodules follows the package's ``__all__`` and so shows five of them.)"""
+    rows = []
+    for name in sorted(docstrings):
+        summary = " ".join(docstrings[name].strip().split("\n\n")[0].split()).replace("``", "")
+        depth = name.count(".")
+        rows.append(f"<li style='margin-left: {2 * depth}em'><a href=\"{page_of(name)}\"><code>{html.escape(name)}</code></a>"
+                    f" &mdash; {html.escape(summary)}</li>")
+    items = "\n".join(rows)
+    return f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>bvi_lib API reference</title>
+<style>body {{font-family: sans-serif; max-width: 60em; margin: 2em auto; line-height: 1.5}}
+ul {{list-style: none; padding-left: 0}}</style></head>
+<body><p><a href="../index.html">&larr; the notebooks</a></p>
+<h1><code>bvi_lib</code> API reference</h1>
+<p>Every public module, generated from the docstrings (numpydoc) by pdoc. Units SI, vertical displacement
+upward positive (see <a href="{page_of(PACKAGE)}"><code>bvi_lib</code></a>).</p>
+<ul>
+{items}
+</ul></body></html>
+"""
+
+
 def write_api(out_dir, force: bool = False) -> Path:
     """Write the API reference to ``<out_dir>/html/api/``; return its ``index.html``.
 
@@ -95,7 +121,7 @@ def write_api(out_dir, force: bool = False) -> Path:
     written = set()
     for name, module in modules.items():
         written.add(write_page(api / page_of(name), pdoc.render.html_module(module, modules)))
-    written.add(write_page(index, pdoc.render.html_index(modules)))
+    written.add(write_page(index, index_page({name: m.docstring for name, m in modules.items()})))
     written.add(write_page(api / "search.js", pdoc.render.search_index(modules)))
     for old in api.rglob("*.html"):
         if old not in written:

@@ -200,7 +200,6 @@ def write_site(notebooks, out_dir, items=(), failed=(), listed=()) -> Path:
     out = Path(out_dir)
     site = public_dir(out / "html")
     clean_stale_temporaries(site)                 # pages of a killed run's writer
-    copy_assets(site)
     pages = [Path(n).name for n in listed] + [Path(n).name for n in notebooks]
     run_now = {}
     for nb_path in map(Path, notebooks):
@@ -211,6 +210,7 @@ def write_site(notebooks, out_dir, items=(), failed=(), listed=()) -> Path:
             run_now[nb_path.name] = title + (" (run FAILED)" if nb_path.name in failed else "")
         else:
             run_now[nb_path.name] = None
+    copy_assets(site)
     rows = []
     for name in list(run_now) + [n for n in listed if n not in run_now]:
         page = f"{Path(name).stem}.html"
