@@ -34,7 +34,7 @@ import pkgutil
 from pathlib import Path
 
 from .cache import tree_fingerprint
-from .webpages import MATHJAX_DIST, copy_assets, public_dir, write_page
+from .webpages import MATHJAX_DIST, MATHJAX_HEAD, copy_assets, public_dir, write_page
 
 PACKAGE = "bvi_lib"
 _PACKAGE_DIR = Path(__file__).resolve().parent
@@ -117,6 +117,7 @@ def write_api(out_dir, force: bool = False) -> Path:
         return index
     pdoc.render.configure(docformat="numpy", math=True, search=True, show_source=True,
                           template_directory=TEMPLATES, footer_text="bvi-lab API reference")
+    pdoc.render.env.globals["bvi_mathjax_head"] = MATHJAX_HEAD      # used by api_templates/math.html.jinja2
     modules = {name: pdoc.doc.Module(resolve_lazy_names(name)) for name in public_modules()}
     written = set()
     for name, module in modules.items():

@@ -49,6 +49,15 @@ DIR_MODE = 0o755
 MATHJAX_DIR = "mathjax"
 MATHJAX_URL = f"{MATHJAX_DIR}/MathJax.js?config=TeX-AMS-MML_HTMLorMML-full,Safe"
 REQUIRE_JS = "require.min.js"
+#: MathJax 2 configuration set before MathJax.js loads: the package ships only the STIX-Web fonts of the
+#: HTML-CSS output (as the classic notebook configured it), so the TeX fonts are never asked for.
+MATHJAX_CONFIG = ('window.MathJax = {"HTML-CSS": {availableFonts: [], preferredFont: null, webFont: "STIX-Web", '
+                  'imageFont: null, linebreaks: {automatic: true}}, messageStyle: "none"};')
+#: The hidden MathML copy of each formula kept for screen readers (MathJax's AssistiveMML) would ask for
+#: the TeX fonts that are not shipped (MathJax_AMS for \mathbb, MathJax_Script for \mathcal): 404s.
+MATHJAX_STYLE = ".MJX_Assistive_MathML [mathvariant] {font-family: inherit !important}"
+#: What goes before MathJax.js in every page (nbconvert's and pdoc's).
+MATHJAX_HEAD = f"<script>{MATHJAX_CONFIG}</script>\n<style>{MATHJAX_STYLE}</style>"
 #: The distribution that ships MathJax (its ``static/`` folder), pinned in environment.txt.
 MATHJAX_DIST = "jupyter-server-mathjax"
 
@@ -159,6 +168,11 @@ def notebook_page(nb, title: str, pages=()) -> str:
     """The HTML page of notebook `nb` titled `title`, with local MathJax and require.js (:func:`copy_assets`)."""
     exporter = HTMLExporter(template_name="lab", mathjax_url=MATHJAX_URL, require_js_url=REQUIRE_JS)
     body, _ = exporter.from_notebook_node(nb, resources={"metadata": {"name": title}})
+    loader = f'<script src="{MATHJAX_URL}">'
+    if body.count(loader) != 1:
+        raise RuntimeError(f"nbconvert's page does not load MathJax as {loader!r} once (its template changed?): "
+                           f"the font configuration cannot be set")
+    body = body.replace(loader, f"{MATHJAX_HEAD}\n{loader}")
     return site_links(body, pages)
 
 
