@@ -48,3 +48,55 @@ def test_panels_in_a_real_browser(tmp_path, capsys):
     assert len(voila.rows) == sum(len(v) for _, _, v in browser_panels.DASHBOARD_PLAN)
     assert "seed" in voila.disabled_checks, "the seed control should be disabled on the smooth road"
     assert voila.first_render_s < 60, f"Voilà took {voila.first_render_s:.0f} s to show the panels"
+
+
+def _need_chromium():
+    if not Path(browser_panels.CHROMIUM).exists():
+        if os.environ.get("CI"):
+            pytest.fail(f"CI must provide {browser_panels.CHROMIUM} (apt-get install chromium), see .ci/run")
+        pytest.skip(f"no {browser_panels.CHROMIUM}: apt-get install chromium to run the browser test")
+
+
+@pytest.mark.slow
+def test_web_pages_typeset_offline(tmp_path, capsys):
+    """The web pages (output/html) read offline (issue 22): a site built in tmp_path from the stored notebooks
+    is served on 127.0.0.1 and every other request is aborted (tools/browser_pages.py).  Each chapter page
+    typesets every formula MathJax finds (none left as raw $$ or \\command, no MathJax error), loads nothing
+    else, has no failed request or page error, and is titled with its first heading; the API pages load
+    the same local MathJax.  A control page exported with nbconvert's defaults (MathJax and require.js from
+    a CDN) shows that the gate and the raw-TeX count do catch a page that needs the network."""
+    _need_chromium()
+    import nbformat
+    from nbconvert import HTMLExporter
+
+    import browser_pages
+    from bvi_lib.webpages import chapter_title
+
+    before = _notebook_bytes()
+    site = browser_pages.build_site(tmp_path / "site")
+    chapter = nbformat.read(str(ROOT / "notebooks" / "01-prestressed-bridge.ipynb"), as_version=4)
+    (site / "control-cdn.html").write_text(HTMLExporter(template_name="lab").from_notebook_node(chapter)[0])
+    results = {c.page: c for c in browser_pages.run(tmp_path / "shots", site)}
+    assert _notebook_bytes() == before, "the browser test changed notebooks/"
+    with capsys.disabled():
+        print()
+        for c in results.values():
+            print(c.line())
+    control = results.pop("control-cdn.html")
+    assert control.blocked and all("127.0.0.1" not in u for u in control.blocked)
+    assert control.typeset == 0 and len(control.raw_tex) >= 10, "offline, the CDN page should show raw TeX"
+    for stem in [p.stem for p in sorted((ROOT / "notebooks").glob("*.ipynb"))]:
+        c = results[f"{stem}.html"]
+        nb = nbformat.read(str(ROOT / "notebooks" / f"{stem}.ipynb"), as_version=4)
+        assert c.title == chapter_title(nb) and c.title != "Notebook", (c.page, c.title)
+        assert c.mathjax == "done", (c.page, c.mathjax)
+        assert c.typeset == c.sources and not c.math_errors and not c.raw_tex, (c.page, c.typeset, c.sources,
+                                                                               c.math_errors, c.raw_tex[:3])
+        if stem[:2] in ("01", "02", "03"):
+            assert c.sources >= 20, f"{c.page}: only {c.sources} formulas found"
+    for c in results.values():
+        assert not c.blocked and not c.failed and not c.errors, (c.page, c.blocked, c.failed, c.errors)
+        assert c.screenshot.stat().st_size > 5000
+    for page in browser_pages.API_PAGES[1:]:
+        assert results[page].mathjax == "done", (page, results[page].mathjax)
+    assert results["index.html"].title == "bvi-lab: the notebooks"
