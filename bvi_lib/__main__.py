@@ -24,6 +24,8 @@ def main(argv=None) -> int:
     api = sub.add_parser("api", help="write the API reference (output/html/api/) from the docstrings (bvi_lib.api)")
     api.add_argument("--output", help="output folder (default: output/); the pages go to OUTPUT/html/api/")
     api.add_argument("--force", action="store_true", help="rebuild even if the sources did not change")
+    rep.add_argument("--no-api", action="store_true",
+                     help="do not write the API reference output/html/api/ (default: $BVI_API, 0 or 1, or write it)")
     sub.add_parser("bench", help="print timing figures of the core computations and of sweeps")
     sub.add_parser("warm", help="compile the time-stepping kernels once into numba's disk cache (bvi_lib.warm)")
     args = parser.parse_args(argv)
@@ -33,7 +35,7 @@ def main(argv=None) -> int:
 
         try:
             return reproduce(out_dir=args.output, only=args.only, timeout=args.cell_timeout, in_place=args.in_place,
-                             n_jobs=args.jobs, wait_for_lock=args.lock_timeout)
+                             n_jobs=args.jobs, wait_for_lock=args.lock_timeout, api=False if args.no_api else None)
         except OSError as exc:                    # a read-only or full output folder: one line, as argparse's
             where = f" {exc.filename}" if getattr(exc, "filename", None) else ""
             rep.exit(1, f"{rep.prog}: error: cannot write{where}: {exc.strerror or exc}; choose a writable "

@@ -81,6 +81,9 @@ START_TIMEOUT_ENV = "BVI_KERNEL_START_TIMEOUT"
 #: Default wait (s) for another run holding the same output folder.
 LOCK_TIMEOUT = 3600.0
 LOCK_TIMEOUT_ENV = "BVI_LOCK_TIMEOUT"
+#: ``BVI_API=0`` skips the API reference step (the test suite sets it: each reproduce test would
+#: otherwise build the reference anew, ~25 s of CPU); default 1.
+API_ENV = "BVI_API"
 
 _WIDGET_MIME = ("application/vnd.jupyter.widget-view+json", "application/vnd.jupyter.widget-state+json")
 
@@ -254,7 +257,7 @@ def _run_concurrently(jobs, n_jobs, timeout, done):
 
 
 def reproduce(notebook_dir=None, out_dir=None, only=None, parameters=None, timeout=None,
-              in_place: bool = False, n_jobs: int = 1, wait_for_lock=None) -> int:
+              in_place: bool = False, n_jobs: int = 1, wait_for_lock=None, api: bool | None = None) -> int:
     """Run the notebooks; return the process exit code (0 = all ran).
 
     Parameters
@@ -277,9 +280,17 @@ def reproduce(notebook_dir=None, out_dir=None, only=None, parameters=None, timeo
         Seconds to wait while another run holds the output folder (module docstring, "One run per
         output folder"); default ``BVI_LOCK_TIMEOUT`` or 3600, 0: fail at once.  Exit code 3 when
         it is still held then.
+    api : bool, optional
+        Also write the API reference (:func:`bvi_lib.api.write_api`; skipped when the sources did
+        not change); default ``BVI_API`` (``0`` or ``1``) or True.
     """
     if not isinstance(n_jobs, int) or isinstance(n_jobs, bool) or n_jobs < 1:
         raise ValueError(f"n_jobs (-j) must be an int >= 1, got {n_jobs!r}")
+    if api is None:
+        setting = os.environ.get(API_ENV, "1")
+        if setting not in ("0", "1"):
+            raise ValueError(f"{API_ENV} must be 0 (no API reference) or 1, got {setting!r}")
+        api = setting == "1"
 
     timeout = cell_timeout(timeout)
     wait = lock_timeout(wait_for_lock)
@@ -287,13 +298,13 @@ def reproduce(notebook_dir=None, out_dir=None, only=None, parameters=None, timeo
     out = Path(out_dir or ROOT / "output").resolve()
     try:
         with folder_lock(out, timeout=wait, what="output folder"):
-            return _run_locked(nb_dir, out, out_dir, only, parameters, timeout, in_place, n_jobs)
+            return _run_locked(nb_dir, out, out_dir, only, parameters, timeout, in_place, n_jobs, api)
     except LockTimeout as exc:
         print(f"reproduce: {exc} (--output DIR), or raise --lock-timeout / {LOCK_TIMEOUT_ENV}.", file=sys.stderr)
         return 3
 
 
-def _run_locked(nb_dir: Path, out: Path, out_dir, only, parameters, timeout, in_place, n_jobs) -> int:
+def _run_locked(nb_dir: Path, out: Path, out_dir, only, parameters, timeout, in_place, n_jobs, api) -> int:
     """:func:`reproduce` once it holds the output folder's lock."""
     (out / "notebooks").mkdir(parents=True, exist_ok=True)
     items_dir = out / "report_items"
@@ -342,7 +353,8 @@ def _run_locked(nb_dir: Path, out: Path, out_dir, only, parameters, timeout, in_
     n_in = sum(it["within"] for it in items)
     print(f"report: {n_in}/{len(items)} thesis numbers within tolerance -> {jpath}, {mpath}")
     try:                                          # before the index, which links it when it is there
-        print(f"API reference: {write_api(out)}")
+        if api:
+            print(f"API reference: {write_api(out)}")
     except Exception as exc:                      # noqa: BLE001 - the notebooks' pages are still written
         print(f"API reference FAILED: {type(exc).__name__}: {exc}", file=sys.stderr)
         failures.append(f"API reference (python3 -m bvi_lib api), {type(exc).__name__}: {exc}")

@@ -14,6 +14,14 @@ def _serial_sweeps(monkeypatch):
         monkeypatch.setenv("BVI_DASK_SCHEDULER", "serial")
 
 
+@pytest.fixture(autouse=True)
+def _no_api_reference(monkeypatch):
+    """``reproduce`` in a test skips the API reference (BVI_API=0; ~25 s of CPU per run) unless the test
+    asks for it (tests/test_reproduce.py's web-pages test; tests/test_api.py builds it directly)."""
+    if "BVI_API" not in os.environ:
+        monkeypatch.setenv("BVI_API", "0")
+
+
 #: Table 2.1: E = 32 GPa, I = 0.1014 m^4, A = 0.76 m^2, rho = 2700 kg/m^3.
 EI_T21 = 32e9 * 0.1014
 M_T21 = 2700.0 * 0.76

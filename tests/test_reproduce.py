@@ -114,8 +114,9 @@ def test_cell_timeout_is_validated(monkeypatch):
 
 
 @pytest.mark.slow
-def test_reproduce_writes_web_pages_with_an_index(tmp_path):
-    """Each executed notebook becomes output/html/<stem>.html; the index links them and the report."""
+def test_reproduce_writes_web_pages_with_an_index(tmp_path, monkeypatch):
+    """Each executed notebook becomes output/html/<stem>.html; the index links them, the report (report.html) and
+    the API reference, which the first run writes (BVI_API=1)."""
     nb_dir, out = tmp_path / "nb", tmp_path / "out"
     nb_dir.mkdir()
     nb = nbformat.v4.new_notebook()
@@ -123,7 +124,12 @@ def test_reproduce_writes_web_pages_with_an_index(tmp_path):
                 nbformat.v4.new_code_cell("import bvi_lib as bvi\nbvi.compare('Table 2.2', 'mode 1 [Hz]', 6.10, 6.0965, 0.001)")]
     nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
     nbformat.write(nb, str(nb_dir / "01-ch.ipynb"))
+    monkeypatch.setenv("BVI_API", "1")                                                # the API reference too
     assert reproduce(notebook_dir=nb_dir, out_dir=out) == 0
+    assert "href='api/index.html'" in (out / "html" / "index.html").read_text()
+    assert (out / "html" / "api" / "bvi_lib" / "simulate.html").is_file()
+    assert "href='report.html'" in (out / "html" / "index.html").read_text() and (out / "html" / "report.html").is_file()
+    monkeypatch.setenv("BVI_API", "0")
     page = (out / "html" / "01-ch.html").read_text()
     assert "E = m c^2" in page and "6.0965" in page
     index = (out / "html" / "index.html").read_text()
