@@ -1,6 +1,7 @@
-"""Web pages (bvi_lib.webpages) and the command line's errors (bvi_lib.__main__): offline pages (local MathJax), chapter titles, 0644 modes, link rewriting; a failed write names
-its path in one line, stale temporaries of a killed run are removed, a read-only output folder ends
-`reproduce` with an argparse-like line and no traceback."""
+"""Web pages (bvi_lib.webpages) and the command line's errors (bvi_lib.__main__): offline pages (local
+MathJax), chapter titles, 0644 modes, link rewriting; a failed write names its path in one line, stale
+temporaries of a killed run are removed, a read-only output folder ends `reproduce` with an argparse-like
+line and no traceback."""
 import errno
 import os
 import re
@@ -110,19 +111,19 @@ def test_pages_read_offline_with_chapter_titles_and_public_modes(tmp_path):
 
 
 def test_mathjax_copied_once_and_replaced_when_its_source_changes(tmp_path):
-    """The stamp mathjax/.source names the distribution: an up-to-date copy is kept (MathJax.js not
-    rewritten), a copy from another version (stamp differs) is replaced whole, with no temporary left."""
+    """The stamp mathjax/.source names the distribution: an up-to-date copy is kept as it is (a file added
+    to it survives the next call), a copy from another version (stamp differs) is replaced whole, with no
+    temporary folder left."""
     site = tmp_path / "html"
     mj = webpages.copy_assets(site)
-    t = time.time() - 1000
-    os.utime(mj / "MathJax.js", (t, t))
+    (mj / "left-over.js").write_text("not from the package")
     webpages.copy_assets(site)
-    assert (mj / "MathJax.js").stat().st_mtime == t
+    assert (mj / "left-over.js").exists(), "an up-to-date copy was copied again"
     (mj / ".source").write_text("jupyter-server-mathjax==0.0.1")
-    (mj / "left-over.js").write_text("from the old copy")
+    (mj / "MathJax.js").write_text("an old MathJax")
     webpages.copy_assets(site)
     assert (mj / ".source").read_text().startswith(f"{webpages.MATHJAX_DIST}==0.2") and not (mj / "left-over.js").exists()
-    assert (mj / "MathJax.js").stat().st_mtime > t
+    assert (mj / "MathJax.js").stat().st_size > 10000
     assert not [p for p in site.iterdir() if p.name.startswith(".")]
 
 
