@@ -233,6 +233,11 @@ class Panel:
     fixed : dict, optional
         Values of compute/view keywords that have no control (a smaller
         panel of a larger one).
+    prefetch : bool
+        Whether the first :meth:`render` also computes the state at both
+        ends of every control (:meth:`cases`; default True).  False for a
+        panel whose states cost seconds (the drive-by panel): it opens with
+        its default state only.
 
     Notes
     -----
@@ -242,8 +247,10 @@ class Panel:
     meanwhile and the time taken afterwards.
     """
 
-    def __init__(self, compute, view, controls, inactive=None, dpi=90, name="panel", memory=64, fixed=None):
+    def __init__(self, compute, view, controls, inactive=None, dpi=90, name="panel", memory=64, fixed=None,
+                 prefetch=True):
         self.compute, self.view = compute, view
+        self.prefetch = bool(prefetch)
         self.fixed = dict(fixed or {})
         self.controls = tuple(controls)
         names = [c.name for c in self.controls]
@@ -307,7 +314,7 @@ class Panel:
         """PNG of `values` on the persistent figure, with the previous state faint.
 
         The first call also computes the state at both ends of every control
-        (:meth:`cases`, remembered), so moving to an end is immediate.  Blitted: the static part of the
+        (:meth:`cases`, remembered; unless ``prefetch=False``), so moving to an end is immediate.  Blitted: the static part of the
         figure (axes, ticks, labels, grid) is drawn once and kept as a bitmap; a move redraws only the data lines,
         legends and titles over it.  The static part is drawn again when the
         view changed the axes limits (then with a fresh layout, for wider tick
@@ -319,7 +326,7 @@ class Panel:
             self._fig = Figure(figsize=self.view.figsize, dpi=self.dpi, layout="constrained")
             FigureCanvasAgg(self._fig)
             self.view.setup(self._fig)
-            for case in self.cases():                  # the ends of every control, remembered: instant later
+            for case in self.cases() if self.prefetch else ():   # the ends of every control: instant later
                 self.data(**case)
             self.view.update(data, values, None)
             self._previous = (data, values)
@@ -387,6 +394,13 @@ class Panel:
     def error(self) -> str:
         """Text of the last redraw error shown in the panel ('' if none)."""
         return self._error
+
+    def say(self, text: str) -> None:
+        """Tell the user what a long computation is doing: the live panel's status line, and stderr
+        (seen in the notebook while the panel is being built, and in the server's log)."""
+        print(text, file=sys.stderr, flush=True)
+        if self._status is not None:
+            self._status.value = f"<span style='color:#555'><i>{_escape(text)}</i></span>"
 
     def _apply_inactive(self, values):
         off = self.inactive(values)

@@ -6,31 +6,44 @@ Left: passes simulated on the thesis's bridge (effective rigidity); right: on
 the gross-rigidity bridge.  In each, the estimator of the same hypothesis
 (solid) and of the other one (dashed): the right one is calibrated, the
 wrong one can be confidently wrong.  A move simulates the passes (one per
-pass and hypothesis, seeded by the controls) and evaluates four posteriors;
-the likelihood tables come from :func:`bvi_lib.identify.synthetic_likelihood`
-(cached on disk and in memory: build them once with :func:`warm`).
+pass and hypothesis, seeded by the controls) and evaluates four posteriors.
+
+The likelihood tables (:func:`bvi_lib.identify.synthetic_likelihood`, 18 of them,
+~10 min of one core) are shipped as data and checked against the current code
+before use (:mod:`bvi_lib.drive_by.panel_tables`), so the panel opens in seconds
+on a fresh clone.  A table that is not shipped or fails its check is built on
+demand -- the panel says which one, how many simulated passes and how long it
+took (status line and stderr) -- and cached on disk under `cache_dir`
+(:func:`warm` builds them all).  The panel opens with its default state only
+(``Panel(prefetch=False)``): each state costs 20-60 crossings.
 """
 from __future__ import annotations
+
+import time
 
 import numpy as np
 
 from .studies import HYPOTHESES, LEVELS, base_model
 from .figures import HYP_STYLE
+from .panel_tables import ShippedTables, table_name
 from ..identify import posterior, synthetic_likelihood
 from ..panels import Control, Panel, View, steady_ylim
 
 SPEEDS = (10.0, 20.0, 30.0)
 CLASSES = ("A", "B", "C")
 PASSES = (1, 3, 10, 30)
+#: Simulated passes per table level and root seed of the panel's likelihood tables (the shipped ones too).
+N_SIMS = 100
+SEED = 10
 
 
-def warm(cache_dir, n_sims: int = 100) -> int:
+def warm(cache_dir, n_sims: int = N_SIMS) -> int:
     """Build (or load) the likelihood tables of every speed and class the panel offers; returns their number."""
     n = 0
     for h in HYPOTHESES:
         for v in SPEEDS:
             for c in CLASSES:
-                synthetic_likelihood(base_model(h, speed=v, road_class=c), n_sims=n_sims, seed=10, cache_dir=cache_dir)
+                synthetic_likelihood(base_model(h, speed=v, road_class=c), n_sims=n_sims, seed=SEED, cache_dir=cache_dir)
                 n += 1
     return n
 
@@ -69,25 +82,54 @@ class _PosteriorView(View):
                                      f"true level {values['level']:g} %", fontsize=10)
 
 
-def identification_panel(cache_dir=None, n_sims: int = 100) -> Panel:
-    """The panel (module docstring)."""
+def identification_panel(cache_dir=None, n_sims: int = N_SIMS, shipped: bool = True) -> Panel:
+    """The panel (module docstring).
+
+    Parameters
+    ----------
+    cache_dir : path-like, optional
+        Disk cache of the tables the panel builds itself.
+    n_sims : int
+        Simulated passes per table level (the shipped tables have :data:`N_SIMS`; another value builds its own).
+    shipped : bool
+        Use the shipped tables (after their check); False builds every table.
+    """
+    store = ShippedTables() if shipped else None
+    liks = {}
+
+    def likelihood(est, speed, road_class, level, tables):
+        key = (est, float(speed), road_class)
+        if key not in liks:
+            model = base_model(est, speed=float(speed), road_class=road_class)
+            lik = None if store is None else store.get(model, table_name(*key), n_sims, SEED, level, tables)
+            if lik is None:
+                t0 = time.perf_counter()
+                panel.say(f"likelihood table of the {est} hypothesis at {speed:g} m/s, class {road_class}: loading it "
+                          f"from the cache or simulating {n_sims * 15} passes (about {n_sims * 15 * 0.03:.0f} s "
+                          f"on one idle core) ...")
+                lik = synthetic_likelihood(model, n_sims=n_sims, seed=SEED, cache_dir=cache_dir)
+                panel.say(f"likelihood table of the {est} hypothesis at {speed:g} m/s, class {road_class}: ready "
+                          f"in {time.perf_counter() - t0:.0f} s")
+            liks[key] = lik
+        return liks[key]
+
     def compute(level, passes, speed, road_class):
         out = {}
         n = int(passes)
+        models = {h: base_model(h, speed=float(speed), road_class=road_class) for h in HYPOTHESES}
+        tables = {h: models[h].tables(float(level)) for h in HYPOTHESES}
         for d in HYPOTHESES:
-            model = base_model(d, speed=float(speed), road_class=road_class)
-            tables = model.tables(float(level))
+            model = models[d]
             root = np.random.SeedSequence([int(level), n, int(speed), ord(road_class), HYPOTHESES.index(d)])
-            Y = np.array([model.features(model.record(tables, s)) for s in root.spawn(n)])
+            Y = np.array([model.features(model.record(tables[d], s)) for s in root.spawn(n)])
             for est in HYPOTHESES:
-                lik = synthetic_likelihood(base_model(est, speed=float(speed), road_class=road_class), n_sims=n_sims,
-                                           seed=10, cache_dir=cache_dir)
-                out[(d, est)] = posterior(Y, lik, LEVELS)
+                out[(d, est)] = posterior(Y, likelihood(est, speed, road_class, level, tables[est]), LEVELS)
         return out
 
-    return Panel(compute, _PosteriorView(), [
+    panel = Panel(compute, _PosteriorView(), [
         Control.slider("level", "true level %", 70, 0, 140, 10),
         Control.choice("passes", "passes", 10, list(PASSES)),
         Control.choice("speed", "speed m/s", 10.0, list(SPEEDS)),
         Control.choice("road_class", "road", "A", list(CLASSES)),
-    ], name="drive_by")
+    ], name="drive_by", prefetch=False)
+    return panel
