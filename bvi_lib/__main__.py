@@ -1,4 +1,4 @@
-"""Command line: ``python3 -m bvi_lib reproduce`` | ``python3 -m bvi_lib bench`` | ``python3 -m bvi_lib warm``."""
+"""Command line: ``python3 -m bvi_lib reproduce`` | ``bench`` | ``warm`` | ``serve`` (the dashboard for a class)."""
 from __future__ import annotations
 
 import argparse
@@ -23,6 +23,10 @@ def main(argv=None) -> int:
                           "or 3600; 0: fail at once, exit code 3)")
     sub.add_parser("bench", help="print timing figures of the core computations and of sweeps")
     sub.add_parser("warm", help="compile the time-stepping kernels once into numba's disk cache (bvi_lib.warm)")
+    srv = sub.add_parser("serve", help="serve the dashboard with Voila and preheated kernels (bvi_lib.serve)")
+    srv.add_argument("--port", type=int, default=8866, help="port (default 8866)")
+    srv.add_argument("--ip", default="127.0.0.1", help="address to bind (default 127.0.0.1, this machine only)")
+    srv.add_argument("--pool", type=int, default=None, help="preheated kernels kept ready (default: voila.json, 4)")
     args = parser.parse_args(argv)
     # each command imports only what it runs (bench and warm need no papermill)
     if args.command == "reproduce":
@@ -40,6 +44,10 @@ def main(argv=None) -> int:
 
         warm()
         return 0
+    if args.command == "serve":
+        from .serve import serve
+
+        serve(args.port, args.ip, args.pool)
     from .bench import main as bench
 
     return bench()

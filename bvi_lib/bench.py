@@ -24,6 +24,13 @@ chapter-4 quarter car (Table 4.2 case 1, 10 m/s, class A, 60 m bridge at
 full prestress, dt = 1e-4) through :func:`bvi_lib.sweep`: serially, on a
 2-worker local Dask cluster, the per-task overhead of the cluster, and the
 time to resume after an interruption at 50 %.
+
+The dashboard section serves ``notebooks/dashboard.ipynb`` as ``python3 -m
+bvi_lib serve`` does (Voila, preheated kernels) and times the first render of
+the page -- request to every panel image received over the kernel's
+websocket -- on the fresh server (cold: it waits for the first preheated
+kernel) and on a second visit after the pool refilled (``tools/loadtest.py``
+with no students; the class load test is that tool with students).
 """
 from __future__ import annotations
 
@@ -461,4 +468,28 @@ def main() -> int:
     identify_section()
     print(f"\n  [{machine()}]", end="")
     profile_section()
+    dashboard_section()
     return 0
+
+
+def dashboard_section() -> None:
+    """First render of the served dashboard, cold and after one warm-up (module docstring)."""
+    import importlib.util
+    from pathlib import Path
+
+    tool = Path(__file__).resolve().parent.parent / "tools" / "loadtest.py"
+    _header("Dashboard first render (python3 -m bvi_lib serve: Voila, preheated kernels; request to every panel "
+            "image received)")
+    if not tool.is_file():
+        print(f"  skipped: {tool} not found (a checkout of the repository has it)")
+        return
+    spec = importlib.util.spec_from_file_location("bvi_loadtest", tool)
+    loadtest = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(loadtest)
+    res = loadtest.run(students=0, duration=1.0, pool=2)
+    print(f"  {'fresh server, first visit (cold)':<44} {res.cold_first_render_s:8.2f} s")
+    print(f"  {'second visit, pool refilled (warm)':<44} {res.warm_first_render_s:8.2f} s")
+    rss = max((m[1] for m in res.memory), default=float("nan"))
+    print(f"  {'server memory (Voila + 2 pool kernels), peak':<44} {rss:8.0f} MB"
+          + ("" if not res.errors else f"   errors: {'; '.join(res.errors[:3])}"))
+    print(f"  [{machine()}]")

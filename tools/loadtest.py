@@ -1,0 +1,486 @@
+"""Load test of the dashboard served for a class: N simulated students moving controls (opt-in).
+
+    python3 tools/loadtest.py                           # 20 students, 2 minutes, a move every ~3 s each
+    python3 tools/loadtest.py --students 5 --duration 30 --json /tmp/load.json
+
+What it does
+------------
+- copies ``notebooks/`` and ``voila.json`` to a temporary folder and serves
+  the dashboard from there with the command of ``python3 -m bvi_lib serve``
+  (:func:`bvi_lib.serve.voila_command`: Voilà, preheated kernels) on
+  127.0.0.1 and a free port, as its own process group; the server (and its
+  kernels) is stopped by its own pid whatever happens, and the report says
+  whether it is gone;
+- one warm-up visit (the server's first: it waits for the pool's first
+  kernel), then a second visit after the pool refilled: the "cold" and
+  "warm" first render;
+- then N students arrive, spread over the first ``ramp`` seconds; each opens
+  the page, connects to its kernel and, every ``interval`` seconds (+-50 %,
+  seeded), sets a random slider of a random panel to a random value of its
+  grid; until ``duration`` is over.  Each student then closes its kernel
+  (as a closed browser tab does);
+- measures per move the *redraw time*: from sending the new value to
+  receiving the panel's new image; per visit the *first render*: from the
+  page request until every panel image is received; the server's memory
+  (RSS of Voilà and every kernel, summed) every 2 s; and errors: HTTP
+  failures, lost connections, redraws not arriving within 60 s, a
+  "redraw failed" in a panel, error output of a kernel.
+
+Why websocket clients rather than browsers
+-------------------------------------------
+A student is a Jupyter kernel-protocol client speaking to Voilà's websocket
+exactly what the page's widget manager sends (``comm_info_request``,
+``request_state``, ``update`` of a slider's ``value``) and receiving what it
+receives (the ``Image`` model's new PNG).  Twenty headless Chromium pages
+would need several GB and most of the 2 cores for layout and JavaScript,
+loading the machine with the *clients* and measuring them; a protocol client
+costs a few ms of CPU per move, so what is measured is the server.  What it
+leaves out -- the browser decoding and showing a PNG (a few ms) -- is measured
+by ``tools/browser_panels.py`` in Chromium.
+
+Bounded: at most 60 students and 900 s; every wait has a timeout, and the
+whole run a deadline (startup + duration + 180 s).  Timings are printed,
+never asserted here.
+"""
+from __future__ import annotations
+
+import argparse
+import asyncio
+import json
+import os
+import random
+import re
+import shutil
+import socket
+import sys
+import tempfile
+import time
+import uuid
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "tools"))
+sys.path.insert(0, str(ROOT))
+import browser_panels  # noqa: E402  (free_port, server, copy_notebooks)
+
+MAX_STUDENTS = 60
+MAX_DURATION = 900.0
+REDRAW_TIMEOUT = 60.0
+
+
+@dataclass
+class LoadResult:
+    """What a run measured (times in s, memory in MB)."""
+
+    students: int
+    duration_s: float
+    interval_s: float
+    pool: int | None
+    machine: str
+    load_before: str
+    load_after: str = ""
+    cold_first_render_s: float = float("nan")
+    warm_first_render_s: float = float("nan")
+    first_render_s: list = field(default_factory=list)     # one per student
+    redraw_s: list = field(default_factory=list)           # one per move
+    errors: list = field(default_factory=list)
+    memory: list = field(default_factory=list)             # (t_s, rss_MB, n_kernels)
+    server_pid: int = 0
+    server_gone: bool = False
+
+    @staticmethod
+    def quantile(values, q: float) -> float:
+        v = sorted(values)
+        if not v:
+            return float("nan")
+        i = min(len(v) - 1, max(0, int(round(q * (len(v) - 1)))))
+        return v[i]
+
+    def summary(self) -> str:
+        rss = [m[1] for m in self.memory]
+        kern = [m[2] for m in self.memory]
+        q = self.quantile
+        lines = [
+            f"machine: {self.machine}; load before: {self.load_before}; after: {self.load_after}",
+            f"{self.students} students for {self.duration_s:g} s, a move every ~{self.interval_s:g} s each, "
+            f"pool of {self.pool if self.pool is not None else 'voila.json'} preheated kernels",
+            f"first render: cold (server's first visit) {self.cold_first_render_s:.2f} s, after warm-up "
+            f"{self.warm_first_render_s:.2f} s; students: p50 {q(self.first_render_s, .5):.2f} s, "
+            f"p95 {q(self.first_render_s, .95):.2f} s, max {max(self.first_render_s, default=float('nan')):.2f} s",
+            f"redraws: {len(self.redraw_s)}; p50 {q(self.redraw_s, .5):.3f} s, p95 {q(self.redraw_s, .95):.3f} s, "
+            f"max {max(self.redraw_s, default=float('nan')):.3f} s",
+            f"errors: {len(self.errors)}" + ("" if not self.errors else " -- " + "; ".join(self.errors[:5])),
+            f"server RSS (Voila + kernels): start {rss[0] if rss else float('nan'):.0f} MB, "
+            f"peak {max(rss, default=float('nan')):.0f} MB, end {rss[-1] if rss else float('nan'):.0f} MB; "
+            f"kernels peak {max(kern, default=0)}",
+            f"server pid {self.server_pid} gone after the run: {self.server_gone}",
+        ]
+        return "\n".join(lines)
+
+
+def machine() -> str:
+    model = "unknown CPU"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return f"{model}, {os.cpu_count()} cores"
+
+
+def load() -> str:
+    try:
+        return "load average " + " ".join(Path("/proc/loadavg").read_text().split()[:3])
+    except OSError:
+        return "load unknown"
+
+
+# --- one student: the widget protocol over Voila's kernel websocket ------------------------------------------
+class Student:
+    """A page of the dashboard as its widget manager sees it (module docstring)."""
+
+    def __init__(self, base: str, name: str, result: LoadResult, rng: random.Random):
+        self.base, self.name, self.result, self.rng = base, name, result, rng
+        self.session = uuid.uuid4().hex
+        self.states, self.pending = {}, {}
+        self.image_of = {}                 # panel name -> Image model id
+        self.sliders_of = {}               # panel name -> [slider model ids]
+        self.image_events = {}             # image model id -> asyncio.Event set by a new value
+        self.ws = self.kernel_id = None
+        self.reader = None
+
+    def error(self, text: str) -> None:
+        self.result.errors.append(f"{self.name}: {text}")
+
+    def message(self, msg_type: str, content: dict) -> str:
+        from jupyter_client.session import utcnow
+
+        return json.dumps({"header": {"msg_id": uuid.uuid4().hex, "username": self.name, "session": self.session,
+                                      "msg_type": msg_type, "version": "5.3", "date": utcnow().isoformat()},
+                           "parent_header": {}, "metadata": {}, "content": content, "buffers": [], "channel": "shell"})
+
+    async def open(self, timeout: float) -> float:
+        """Request the page, connect to its kernel, receive every widget's state; returns the seconds taken."""
+        from tornado.httpclient import AsyncHTTPClient
+        from tornado.websocket import websocket_connect
+
+        t0 = time.monotonic()
+        resp = await AsyncHTTPClient().fetch(self.base + "/", request_timeout=timeout, raise_error=False)
+        if resp.code != 200:
+            raise RuntimeError(f"GET / answered HTTP {resp.code}")
+        page = resp.body.decode()
+        found = re.search(r'"kernelId":\s*"([0-9a-f-]+)"', page)
+        if not found:
+            raise RuntimeError("no kernelId in the page")
+        self.kernel_id = found.group(1)
+        ws_url = self.base.replace("http", "ws", 1) + f"/api/kernels/{self.kernel_id}/channels?session_id={self.session}"
+        self.ws = await asyncio.wait_for(websocket_connect(ws_url, max_message_size=64 << 20), timeout)
+        self.reader = asyncio.ensure_future(self.read())
+        info = asyncio.get_running_loop().create_future()
+        self.pending["comm_info_reply"] = info
+        await self.ws.write_message(self.message("comm_info_request", {"target_name": "jupyter.widget"}))
+        comms = (await asyncio.wait_for(info, timeout))["comms"]
+        for cid in comms:
+            await self.ws.write_message(self.message("comm_msg", {"comm_id": cid, "data": {"method": "request_state"}}))
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline and (len(self.states) < len(comms) or not self.find_panels()):
+            await asyncio.sleep(0.05)
+        if len(self.states) < len(comms) or not self.find_panels():
+            raise TimeoutError(f"widget states incomplete after {timeout:.0f} s ({len(self.states)} of {len(comms)})")
+        return time.monotonic() - t0
+
+    def find_panels(self) -> bool:
+        """Map each panel box (CSS class bvi-panel-<name>) to its Image and sliders; True once all images have PNGs."""
+        def children(mid):
+            out = []
+            for ref in self.states.get(mid, {}).get("children", []):
+                cid = ref.replace("IPY_MODEL_", "")
+                out += [cid] + children(cid)
+            return out
+        panels = {}
+        for mid, st in self.states.items():
+            names = [c for c in st.get("_dom_classes", []) if c.startswith("bvi-panel-")]
+            if names:
+                panels[names[0]] = children(mid)
+        if len(panels) < 3:
+            return False
+        for pname, kids in panels.items():
+            imgs = [k for k in kids if self.states.get(k, {}).get("_model_name") == "ImageModel"]
+            if not imgs or not self.states[imgs[0]].get("has_value"):
+                return False
+            self.image_of[pname] = imgs[0]
+            self.image_events.setdefault(imgs[0], asyncio.Event())
+            self.sliders_of[pname] = [k for k in kids if self.states.get(k, {}).get("_model_name", "").endswith("SliderModel")]
+        return True
+
+    async def read(self):
+        from jupyter_server.services.kernels.connection.base import deserialize_binary_message
+
+        while True:
+            raw = await self.ws.read_message()
+            if raw is None:
+                return
+            msg = deserialize_binary_message(raw) if isinstance(raw, bytes) else json.loads(raw)
+            kind = msg.get("header", {}).get("msg_type") or msg.get("msg_type")
+            content = msg.get("content", {})
+            fut = self.pending.pop(kind, None)
+            if fut is not None and not fut.done():
+                fut.set_result(content)
+            if kind == "comm_msg":
+                data, cid = content.get("data", {}), content.get("comm_id")
+                state = dict(data.get("state", {}))
+                paths = [p[0] if isinstance(p, list) else p for p in data.get("buffer_paths", [])]
+                if "value" in paths or "value" in state:
+                    state["has_value"] = True
+                self.states.setdefault(cid, {}).update(state)
+                if cid in self.image_events and data.get("method") == "update" and "value" in paths:
+                    self.image_events[cid].set()
+                text = state.get("value") if isinstance(state.get("value"), str) else ""
+                if "redraw failed" in text:
+                    self.error("a panel says 'redraw failed': " + re.sub("<[^>]+>", "", text)[:300])
+            elif kind == "error":
+                self.error(f"kernel error {content.get('ename')}: {content.get('evalue')}")
+            elif kind == "stream" and content.get("name") == "stderr" and "Traceback" in content.get("text", ""):
+                self.error("kernel stderr: " + content.get("text", "")[-300:])
+
+    def grid_value(self, st: dict):
+        """A random value of a slider's grid, other than its current one."""
+        lo, hi, step = float(st["min"]), float(st["max"]), float(st["step"])
+        n = int(round((hi - lo) / step))
+        for _ in range(10):
+            k = self.rng.randint(0, n)
+            x = lo + k * step
+            if st["_model_name"] == "FloatLogSliderModel":
+                x = float(st.get("base", 10.0)) ** x
+            if st["_model_name"] == "IntSliderModel":
+                x = int(round(x))
+            if x != st.get("value"):
+                return x
+        return x
+
+    async def move(self) -> float:
+        """Set a random enabled slider of a random panel; the seconds until that panel's new image arrives."""
+        pname = self.rng.choice(sorted(self.image_of))
+        sliders = [s for s in self.sliders_of[pname] if not self.states[s].get("disabled")]
+        sid = self.rng.choice(sliders)
+        value = self.grid_value(self.states[sid])
+        event = self.image_events[self.image_of[pname]]
+        event.clear()
+        t0 = time.monotonic()
+        await self.ws.write_message(self.message(
+            "comm_msg", {"comm_id": sid, "data": {"method": "update", "state": {"value": value}, "buffer_paths": []}}))
+        self.states[sid]["value"] = value
+        try:
+            await asyncio.wait_for(event.wait(), REDRAW_TIMEOUT)
+        except asyncio.TimeoutError:
+            self.error(f"no redraw of {pname} within {REDRAW_TIMEOUT:.0f} s after {self.states[sid].get('description')} = {value}")
+            return float("nan")
+        return time.monotonic() - t0
+
+    async def close(self):
+        from tornado.httpclient import AsyncHTTPClient
+
+        if self.reader is not None:
+            self.reader.cancel()
+        if self.ws is not None:
+            self.ws.close()
+        if self.kernel_id:                        # what the page does on 'beforeunload'
+            await AsyncHTTPClient().fetch(self.base + f"/voila/api/shutdown/{self.kernel_id}", method="POST", body="",
+                                          request_timeout=30, raise_error=False)
+
+
+async def visit(base: str, name: str, result: LoadResult, rng, timeout: float, stop_at: float | None,
+                interval: float) -> float:
+    """One student's session; returns the first-render time (nan on failure)."""
+    s = Student(base, name, result, rng)
+    try:
+        first = await s.open(timeout)
+        while stop_at is not None and time.monotonic() < stop_at:
+            await asyncio.sleep(min(max(0.0, stop_at - time.monotonic()), interval * rng.uniform(0.5, 1.5)))
+            if time.monotonic() >= stop_at:
+                break
+            dt = await s.move()
+            if dt == dt:
+                result.redraw_s.append(dt)
+        return first
+    except Exception as exc:                     # noqa: BLE001 - counted and reported
+        s.error(f"{type(exc).__name__}: {exc}")
+        return float("nan")
+    finally:
+        try:
+            await s.close()
+        except Exception as exc:                 # noqa: BLE001
+            s.error(f"close: {exc}")
+
+
+async def sample_memory(pid: int, result: LoadResult, t0: float, stop: asyncio.Event, seen: set,
+                        every: float = 2.0):
+    """Every `every` s: RSS of the server and its descendants (kernels); each process seen is added to `seen`."""
+    import psutil
+
+    try:
+        root = psutil.Process(pid)
+    except psutil.NoSuchProcess:
+        return
+    while not stop.is_set():
+        try:
+            procs = [root] + root.children(recursive=True)
+            seen.update(procs[1:])
+            rss = 0
+            for p in procs:
+                try:
+                    rss += p.memory_info().rss
+                except psutil.NoSuchProcess:
+                    pass
+            kernels = sum(1 for p in procs[1:] if "ipykernel" in " ".join(p.cmdline()))
+        except psutil.NoSuchProcess:
+            return
+        result.memory.append((round(time.monotonic() - t0, 1), rss / 2**20, kernels))
+        try:
+            await asyncio.wait_for(stop.wait(), every)
+        except asyncio.TimeoutError:
+            pass
+
+
+async def drive(base: str, pid: int, result: LoadResult, ramp: float, seed: int, startup_timeout: float,
+                pool_wait: float, seen: set):
+    from tornado.httpclient import AsyncHTTPClient
+
+    AsyncHTTPClient.configure(None, max_clients=MAX_STUDENTS + 4)
+    stop = asyncio.Event()
+    sampler = asyncio.ensure_future(sample_memory(pid, result, time.monotonic(), stop, seen))
+    rng = random.Random(seed)
+    try:
+        result.cold_first_render_s = await visit(base, "warm-up", result, random.Random(seed - 1), startup_timeout,
+                                                 None, 1.0)
+        await asyncio.sleep(pool_wait)           # the pool refills behind the warm-up visit
+        result.warm_first_render_s = await visit(base, "second visit", result, random.Random(seed - 2),
+                                                 startup_timeout, None, 1.0)
+        if not result.students:
+            return
+        await asyncio.sleep(pool_wait)
+        stop_at = time.monotonic() + result.duration_s
+        tasks = []
+        for k in range(result.students):
+            delay = ramp * k / max(1, result.students)
+            tasks.append(asyncio.ensure_future(_later(delay, visit(base, f"student {k + 1}", result,
+                                                                   random.Random(rng.random()), startup_timeout,
+                                                                   stop_at, result.interval_s))))
+        firsts = await asyncio.gather(*tasks)
+        result.first_render_s = [f for f in firsts if f == f]
+    finally:
+        stop.set()
+        await sampler
+
+
+async def _later(delay: float, coro):
+    await asyncio.sleep(delay)
+    return await coro
+
+
+def run(students: int = 20, duration: float = 120.0, interval: float = 3.0, ramp: float | None = None,
+        pool: int | None = None, seed: int = 2026, startup_timeout: float = 600.0, pool_wait: float = 20.0,
+        log_dir=None) -> LoadResult:
+    """Serve the dashboard, drive it with `students` protocol clients, stop the server (module docstring).
+
+    Parameters
+    ----------
+    students : int
+        0-60 simulated students (0: only the two first renders, cold and after the warm-up).
+    duration : float
+        Seconds the students move controls (1-900), after the warm-up.
+    interval : float
+        Mean seconds between two moves of one student (+-50 %, seeded by `seed`).
+    ramp : float, optional
+        Students arrive evenly over this many seconds (default: a quarter of `duration`).
+    pool : int, optional
+        Preheated kernels (default: ``voila.json``'s).
+    startup_timeout : float
+        Longest wait for a page (the cold start included).
+    pool_wait : float
+        Pause after each warm-up visit, for the pool to refill.
+    """
+    from bvi_lib.checks import check_int, check_real
+    from bvi_lib.serve import voila_command
+
+    students = check_int("students", students, 0, MAX_STUDENTS)
+    duration = check_real("duration", duration, 1.0, MAX_DURATION)
+    interval = check_real("interval", interval, 0.2, 600.0)
+    ramp = duration / 4 if ramp is None else check_real("ramp", ramp, 0.0, MAX_DURATION)
+    result = LoadResult(students, duration, interval, pool, machine(), load())
+    port = browser_panels.free_port()
+    env = dict(os.environ, BVI_QUIET="1", PYTHONUNBUFFERED="1",
+               PYTHONPATH=os.pathsep.join([str(ROOT)] + [p for p in [os.environ.get("PYTHONPATH")] if p]))
+    env.pop("BVI_PANELS", None)                                   # live panels
+    with tempfile.TemporaryDirectory(prefix="bvi-loadtest-") as work:
+        work = Path(work)
+        browser_panels.copy_notebooks(work)
+        shutil.copy(ROOT / "voila.json", work / "voila.json")
+        log = Path(log_dir or work) / "voila.log"
+        proc, seen = None, set()
+        try:
+            with browser_panels.server(voila_command(port, pool=pool), port, env, log, cwd=work) as proc:
+                result.server_pid = proc.pid
+                deadline = startup_timeout * 2 + 2 * pool_wait + duration + ramp + 180.0
+                try:
+                    asyncio.run(asyncio.wait_for(drive(f"http://127.0.0.1:{port}", proc.pid, result, ramp, seed,
+                                                       startup_timeout, pool_wait, seen), deadline))
+                except asyncio.TimeoutError:
+                    result.errors.append(f"the run passed its deadline of {deadline:.0f} s and was stopped")
+        finally:
+            if proc is not None:
+                result.server_gone = _gone(proc.pid, seen, result.errors)
+            result.load_after = load()
+    return result
+
+
+def _gone(pid: int, kernels: set, errors: list, wait: float = 20.0) -> bool:
+    """True once the server's process group and every kernel it started (`kernels`, psutil processes: their
+    own sessions) have exited.  Kernels left behind are reported and stopped by their pid (SIGTERM, then SIGKILL)."""
+    import psutil
+
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < wait:
+        try:
+            os.killpg(pid, 0)
+            group_alive = True
+        except ProcessLookupError:
+            group_alive = False
+        left = [p for p in kernels if p.is_running() and p.status() != psutil.STATUS_ZOMBIE]
+        if not group_alive and not left:
+            return True
+        time.sleep(0.5)
+    for p in left:
+        errors.append(f"kernel pid {p.pid} outlived the server; stopped")
+        try:
+            p.terminate()
+            p.wait(10)
+        except psutil.TimeoutExpired:
+            p.kill()
+        except psutil.NoSuchProcess:
+            pass
+    return False
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--students", type=int, default=20, help=f"simulated students (1-{MAX_STUDENTS}, default 20)")
+    ap.add_argument("--duration", type=float, default=120.0, help="seconds of moves after the warm-up (default 120)")
+    ap.add_argument("--interval", type=float, default=3.0, help="mean seconds between moves of a student (default 3)")
+    ap.add_argument("--ramp", type=float, default=None, help="students arrive over this many s (default duration/4)")
+    ap.add_argument("--pool", type=int, default=None, help="preheated kernels (default: voila.json)")
+    ap.add_argument("--seed", type=int, default=2026, help="seed of the students' choices and pauses")
+    ap.add_argument("--json", default=None, help="also write the measurements to this file")
+    args = ap.parse_args(argv)
+    res = run(args.students, args.duration, args.interval, args.ramp, args.pool, args.seed)
+    print(res.summary())
+    if args.json:
+        Path(args.json).write_text(json.dumps(asdict(res), indent=1))
+    return 1 if res.errors or not res.server_gone else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
