@@ -73,3 +73,24 @@ def test_panel_builds_and_announces_a_table_it_cannot_take_from_the_file(tmp_pat
     err = capsys.readouterr().err
     assert "likelihood table of the effective hypothesis at 30 m/s, class A" in err and "240 passes" in err
     assert "ready in" in err
+
+
+def test_panel_without_prefetch_opens_with_its_default_state_only():
+    """Panel(prefetch=False) (the drive-by panel: seconds per state) computes one state at its first render;
+    the default prefetch computes the default and both ends of every control."""
+    from bvi_lib.panels import Control, Panel, View
+
+    class Lines(View):
+        def setup(self, fig):
+            self.ax = fig.subplots()
+            self.line, = self.ax.plot([], [])
+
+        def update(self, data, values, previous):
+            self.line.set_data([0, 1], [0, data])
+
+    for prefetch, expected in ((False, 1), (True, 3)):
+        calls = []
+        p = Panel(lambda a: calls.append(a) or float(a), Lines(), [Control.slider("a", "a", 1, 0, 2, 1)],
+                  prefetch=prefetch)
+        p.render()
+        assert len(calls) == expected, (prefetch, calls)
