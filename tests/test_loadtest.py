@@ -57,3 +57,31 @@ def test_loadtest_small_reports_numbers_and_stops_its_server(capsys):
     assert res.memory and all(rss > 50 for _, rss, _ in res.memory)
     assert res.server_gone
     assert not psutil.pid_exists(res.server_pid) or psutil.Process(res.server_pid).status() == psutil.STATUS_ZOMBIE
+
+
+def test_student_reads_the_servers_binary_and_text_frames():
+    """Messages framed as jupyter_server frames them (its own serializer): an Image update with a PNG buffer marks
+    the redraw, a 'redraw failed' status and a kernel error are recorded as errors."""
+    import asyncio
+    import json
+    import random
+
+    from jupyter_server.services.kernels.connection.base import serialize_binary_message
+
+    res = loadtest.LoadResult(1, 1.0, 1.0, 1, "", "")
+    s = loadtest.Student("http://127.0.0.1:1", "t", res, random.Random(0))
+
+    def msg(kind, content, buffers=()):
+        return {"header": {"msg_type": kind}, "parent_header": {}, "metadata": {}, "content": content,
+                "channel": "iopub", "buffers": list(buffers)}
+
+    async def go():
+        s.image_events["img"] = asyncio.Event()
+        s.handle(serialize_binary_message(msg("comm_msg", {"comm_id": "img", "data": {
+            "method": "update", "state": {}, "buffer_paths": [["value"]]}}, [b"\x89PNG..."])))
+        assert s.image_events["img"].is_set() and s.states["img"]["has_value"]
+        s.handle(json.dumps(msg("comm_msg", {"comm_id": "st", "data": {
+            "method": "update", "state": {"value": "<pre>redraw failed:\nValueError</pre>"}}})))
+        s.handle(json.dumps(msg("error", {"ename": "ValueError", "evalue": "bad"})))
+    asyncio.run(go())
+    assert len(res.errors) == 2 and "redraw failed" in res.errors[0] and "ValueError" in res.errors[1]

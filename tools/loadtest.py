@@ -182,11 +182,13 @@ class Student:
         info = asyncio.get_running_loop().create_future()
         self.pending["comm_info_reply"] = info
         await self.ws.write_message(self.message("comm_info_request", {"target_name": "jupyter.widget"}))
-        comms = (await asyncio.wait_for(info, timeout))["comms"]
+        comms = (await asyncio.wait_for(asyncio.shield(info), timeout))["comms"]
         for cid in comms:
             await self.ws.write_message(self.message("comm_msg", {"comm_id": cid, "data": {"method": "request_state"}}))
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline and (len(self.states) < len(comms) or not self.find_panels()):
+            if self.reader.done():
+                raise RuntimeError("the kernel connection ended before every widget state arrived")
             await asyncio.sleep(0.05)
         if len(self.states) < len(comms) or not self.find_panels():
             raise TimeoutError(f"widget states incomplete after {timeout:.0f} s ({len(self.states)} of {len(comms)})")
@@ -217,34 +219,44 @@ class Student:
         return True
 
     async def read(self):
+        """Receive every message of the kernel's channels; a failure is recorded, never silent."""
+        try:
+            while True:
+                raw = await self.ws.read_message()
+                if raw is None:
+                    return
+                try:
+                    self.handle(raw)
+                except Exception as exc:             # noqa: BLE001 - a message we cannot read is an error
+                    self.error(f"unreadable message ({type(exc).__name__}: {exc})")
+        except Exception as exc:                     # noqa: BLE001 - the connection failed
+            self.error(f"websocket: {type(exc).__name__}: {exc}")
+
+    def handle(self, raw) -> None:
         from jupyter_server.services.kernels.connection.base import deserialize_binary_message
 
-        while True:
-            raw = await self.ws.read_message()
-            if raw is None:
-                return
-            msg = deserialize_binary_message(raw) if isinstance(raw, bytes) else json.loads(raw)
-            kind = msg.get("header", {}).get("msg_type") or msg.get("msg_type")
-            content = msg.get("content", {})
-            fut = self.pending.pop(kind, None)
-            if fut is not None and not fut.done():
-                fut.set_result(content)
-            if kind == "comm_msg":
-                data, cid = content.get("data", {}), content.get("comm_id")
-                state = dict(data.get("state", {}))
-                paths = [p[0] if isinstance(p, list) else p for p in data.get("buffer_paths", [])]
-                if "value" in paths or "value" in state:
-                    state["has_value"] = True
-                self.states.setdefault(cid, {}).update(state)
-                if cid in self.image_events and data.get("method") == "update" and "value" in paths:
-                    self.image_events[cid].set()
-                text = state.get("value") if isinstance(state.get("value"), str) else ""
-                if "redraw failed" in text:
-                    self.error("a panel says 'redraw failed': " + re.sub("<[^>]+>", "", text)[:300])
-            elif kind == "error":
-                self.error(f"kernel error {content.get('ename')}: {content.get('evalue')}")
-            elif kind == "stream" and content.get("name") == "stderr" and "Traceback" in content.get("text", ""):
-                self.error("kernel stderr: " + content.get("text", "")[-300:])
+        msg = deserialize_binary_message(raw) if isinstance(raw, bytes) else json.loads(raw)
+        kind = msg.get("header", {}).get("msg_type") or msg.get("msg_type")
+        content = msg.get("content", {})
+        fut = self.pending.pop(kind, None)
+        if fut is not None and not fut.done():
+            fut.set_result(content)
+        if kind == "comm_msg":
+            data, cid = content.get("data", {}), content.get("comm_id")
+            state = dict(data.get("state", {}))
+            paths = [p[0] if isinstance(p, list) else p for p in data.get("buffer_paths", [])]
+            if "value" in paths or "value" in state:
+                state["has_value"] = True
+            self.states.setdefault(cid, {}).update(state)
+            if cid in self.image_events and data.get("method") == "update" and "value" in paths:
+                self.image_events[cid].set()
+            text = state.get("value") if isinstance(state.get("value"), str) else ""
+            if "redraw failed" in text:
+                self.error("a panel says 'redraw failed': " + re.sub("<[^>]+>", "", text)[:300])
+        elif kind == "error":
+            self.error(f"kernel error {content.get('ename')}: {content.get('evalue')}")
+        elif kind == "stream" and content.get("name") == "stderr" and "Traceback" in content.get("text", ""):
+            self.error("kernel stderr: " + content.get("text", "")[-300:])
 
     def grid_value(self, st: dict):
         """A random value of a slider's grid, other than its current one."""
