@@ -41,6 +41,10 @@ from .statics import (
 )
 from .tables import read_table
 from .vehicles import HalfCar, MovingForce, QuarterCar, RigidBar
+from . import cluster, warm as _warm
+
+# the Dask workers load the compiled kernels when a cluster starts (cluster.py itself knows no physics)
+cluster.add_warm_up(_warm.warm_worker)
 
 __all__ = [
     "G", "Bridge", "Prestress", "cached", "amplitude_spectrum", "detectability", "extremes", "impact_factor", "linear_r2", "peak_error", "peak_statistics",

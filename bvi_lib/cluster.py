@@ -141,24 +141,34 @@ def _say(msg: str) -> None:
         print(msg, file=sys.stderr, flush=True)
 
 
-def warm_worker() -> bool:
-    """Import the package and run one tiny crossing: loads the compiled kernels from numba's cache."""
-    import warnings
+#: The warm-up hooks (functions of no argument) every worker runs once when a cluster starts
+#: (:func:`warm_worker`).  This module knows no physics: the layer that needs warm workers registers
+#: its hook with :func:`add_warm_up` when it is imported (:mod:`bvi_lib` registers
+#: :func:`bvi_lib.warm.warm_worker`, one tiny crossing per scheme, which loads the compiled kernels).
+#: A worker runs the hooks registered in its own process, i.e. by the modules it imported.
+WARM_UP_HOOKS: list = []
 
-    from .bridge import Bridge
-    from .simulate import simulate
-    from .vehicles import QuarterCar
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        simulate(Bridge(spans=[10.0], EI=1e9, m=1000.0), QuarterCar(mv=1000.0, kv=1e5, cv=1e3), 20.0,
-                 dt=1e-3, n_modes=2)
-        simulate(Bridge(spans=[10.0], EI=1e9, m=1000.0), QuarterCar(mv=1000.0, kv=1e5, cv=1e3), 20.0,
-                 dt=1e-3, n_modes=2, scheme="iterative")
+
+def add_warm_up(hook) -> None:
+    """Register `hook` (a function of no argument, defined in an importable module) to run once
+    on every worker when a cluster starts or is connected (:func:`warm_all`); registering it
+    again does nothing."""
+    if not callable(hook):
+        raise TypeError(f"hook must be a function of no argument, got {type(hook).__name__}")
+    if hook not in WARM_UP_HOOKS:
+        WARM_UP_HOOKS.append(hook)
+
+
+def warm_worker() -> bool:
+    """Run every hook of :data:`WARM_UP_HOOKS` (on a worker: those its imports registered)."""
+    for hook in list(WARM_UP_HOOKS):
+        hook()
     return True
 
 
 def warm_all(client) -> None:
-    """Run :func:`warm_worker` once on every worker, waiting at most :func:`connect_timeout`.
+    """Run :func:`warm_worker` (the registered warm-up hooks) once on every worker, waiting at most
+    :func:`connect_timeout`.
 
     Raises
     ------

@@ -67,3 +67,15 @@ def warm(verbose: bool = True) -> dict:
     if verbose:
         print(f"warm-up: {report['seconds']:.2f} s", flush=True)
     return report
+
+
+def warm_worker() -> None:
+    """The warm-up hook of a Dask worker (registered with :func:`bvi_lib.cluster.add_warm_up` by
+    :mod:`bvi_lib`): one tiny crossing per scheme, which loads the compiled kernels from numba's
+    disk cache, so that no task pays the JIT."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        simulate(Bridge(spans=[10.0], EI=1e9, m=1000.0), QuarterCar(mv=1000.0, kv=1e5, cv=1e3), 20.0,
+                 dt=1e-3, n_modes=2)
+        simulate(Bridge(spans=[10.0], EI=1e9, m=1000.0), QuarterCar(mv=1000.0, kv=1e5, cv=1e3), 20.0,
+                 dt=1e-3, n_modes=2, scheme="iterative")
