@@ -17,7 +17,11 @@ import importlib.util
 import sys
 import types
 
-from . import cache
+from . import moved
+
+moved.install()                 # old module paths (before issue 23's layer folders) keep working
+
+from . import cache             # noqa: E402
 from .bridge import Bridge, G, Prestress
 from .cache import cached
 from .metrics import (amplitude_spectrum, detectability, extremes, impact_factor, linear_r2, peak_error, peak_statistics, rms,
@@ -80,11 +84,14 @@ def __dir__():
 class _Package(types.ModuleType):
     """The package module: importing the submodule :mod:`bvi_lib.sweep` (as :mod:`bvi_lib.thesis`
     does) must not replace the function ``bvi_lib.sweep`` by the module of that name (the import
-    system sets the parent's attribute); the function is then found by :func:`__getattr__`."""
+    system sets the parent's attribute); the function is then found by :func:`__getattr__`.  Nor
+    does importing an old module path (:mod:`bvi_lib.moved`) replace a function of that name
+    (``bvi_lib.simulate``)."""
 
     def __setattr__(self, name, value):
-        if name in _LAZY and isinstance(value, types.ModuleType):
-            return
+        if isinstance(value, types.ModuleType) and (
+                name in _LAZY or not isinstance(self.__dict__.get(name, value), types.ModuleType)):
+            return              # e.g. importing the old module path bvi_lib.simulate keeps the function
         super().__setattr__(name, value)
 
     def __reduce__(self):
