@@ -15,8 +15,9 @@ present    exercises, web pages
 app        reproduce, report, bench
 =========  ==================================================================================
 
-``bvi_lib/__init__.py`` (the public facade), ``__main__.py`` (the command line) and
-``moved.py`` (old paths) sit at the top, outside the layers.
+``bvi_lib/__init__.py`` (the public facade) and ``__main__.py`` (the command line) sit on top,
+outside the layers (a layer module importing ``bvi_lib`` itself counts as importing ``app``);
+``moved.py`` (the old paths) imports nothing of the package.
 
 The import test reads every module's source (AST: ``import``/``from`` statements at any depth,
 and ``importlib.import_module`` of a literal or f-string ``bvi_lib.`` name), so it fails on an
@@ -102,7 +103,7 @@ def layer_of(name: str) -> int:
     if parts[1:2] == ["moved"]:
         return -1                                        # the alias table: below everything
     if len(parts) == 1 or parts[1] == "__main__":
-        return len(LAYERS)
+        return LAYERS.index("app")                       # the facade imports every layer: only app may use it
     if parts[1] not in LAYERS:
         raise AssertionError(f"{name} lies outside the layers {LAYERS}")
     return LAYERS.index(parts[1])
@@ -133,7 +134,7 @@ def test_no_import_runs_upward():
             elif layer_of(target) > layer_of(src) and not any(
                     src == a and (target == b or target.startswith(b + ".")) for a, b in ALLOWED_UPWARD):
                 bad.append(f"{rel}:{line} ({LAYERS[layer_of(src)]}) imports {target} "
-                           f"({'the facade' if layer_of(target) == len(LAYERS) else LAYERS[layer_of(target)]})")
+                           f"({LAYERS[layer_of(target)]})")
     assert not bad, "upward imports:\n" + "\n".join(bad)
 
 
@@ -180,20 +181,22 @@ def test_an_old_path_is_the_same_module():
     the old name imports the very module object of the new one (monkeypatching either is seen by
     both), submodules of an aliased package resolve, the module keeps its own name and spec, and an
     alias named like a function of the facade does not replace the function."""
-    finder = moved.install(moved.MovedFinder({"bvi_lib.old_checks_23": "bvi_lib.checks",
-                                              "bvi_lib.old_thesis_23": "bvi_lib.thesis",
-                                              "bvi_lib.simulate": moved.new_name("bvi_lib.simulate") or
-                                              bvi.SimulationResult.__module__}))
+    bridge, thesis = bvi.Bridge.__module__, bvi.thesis.__name__      # their real names, on either tree
+    finder = moved.install(moved.MovedFinder({"bvi_lib.old_bridge_23": bridge, "bvi_lib.old_thesis_23": thesis}))
     try:
-        import bvi_lib.old_checks_23 as old
+        import bvi_lib.old_bridge_23 as old
         from bvi_lib.old_thesis_23.params import half_car
-        assert old is importlib.import_module("bvi_lib.checks")
-        assert old.__name__ == old.__spec__.name == "bvi_lib.checks"
+        assert old is importlib.import_module(bridge)
+        assert old.__name__ == old.__spec__.name == bridge
         assert half_car is bvi.thesis.params.half_car
         assert sys.modules["bvi_lib.old_thesis_23.params"] is bvi.thesis.params
-        sys.modules.pop("bvi_lib.simulate", None) if moved.new_name("bvi_lib.simulate") else None
-        importlib.import_module("bvi_lib.simulate")
-        assert callable(bvi.simulate) and not isinstance(bvi.simulate, type(sys))
+        with pytest.MonkeyPatch.context() as mp:
+            mp.setattr("bvi_lib.old_bridge_23.G", 1.0)
+            assert sys.modules[bridge].G == 1.0
+        if moved.new_name("bvi_lib.simulate"):           # layered tree: an old path named like a function
+            sys.modules.pop("bvi_lib.simulate", None)
+            importlib.import_module("bvi_lib.simulate")
+            assert callable(bvi.simulate) and not isinstance(bvi.simulate, type(sys))
     finally:
         sys.meta_path.remove(finder)
         for k in [k for k in sys.modules if "_23" in k]:
@@ -221,7 +224,7 @@ def test_every_old_path_still_imports():
         car = v.QuarterCar(mv=1000.0, kv=1e5)
         assert type(car).__module__ == "bvi_lib.model.vehicles"
         assert pickle.loads(pickle.dumps(car)) == car
-        old = pickle.dumps(car).replace(b"bvi_lib.model.vehicles", b"bvi_lib.vehicles")
+        old = pickle.dumps(car, protocol=2).replace(b"bvi_lib.model.vehicles", b"bvi_lib.vehicles")
         assert pickle.loads(old) == car
         f = cloudpickle.loads(cloudpickle.dumps(lambda: bvi.QuarterCar(mv=1000.0, kv=1e5)))
         assert f() == car
