@@ -211,6 +211,14 @@ def rewrite_relative_imports(root: Path, path: Path, text: str, new_package: str
                 edits.append((node.lineno - 1, m.start(), line[m.start():end], f"from {new_text} import {body}"))
             elif new_text != src_module:
                 edits.append((node.lineno - 1, m.start(1), src_module, new_text))
+                # continuation lines aligned after the opening parenthesis move with it
+                paren = line.find("(", m.end(1))
+                delta = len(new_text) - len(src_module)
+                for i in range(node.lineno, node.end_lineno) if paren >= 0 and delta else ():
+                    cont = lines[i]
+                    indent = len(cont) - len(cont.lstrip(" "))
+                    if indent > paren and cont.strip():
+                        edits.append((i, 0, cont[:indent], " " * max(paren + 1, indent + delta)))
         else:                                                   # split into one statement per package
             if node.lineno != node.end_lineno:
                 raise SystemExit(f"{path}:{node.lineno}: multi-line 'from {src_module} import' across layers")
@@ -310,20 +318,22 @@ def rewrite_file_depth(text: str, extra: int) -> tuple:
     return FILE_RE.sub(sub, text), changes
 
 
-#: Explicit patches outside the moved modules: (file, old text, new text).  Each must apply (or
-#: be applied already), else the script stops naming it.
+#: Explicit patches: (file in the flat tree, old text, new text), applied to the rewritten text before
+#: anything is moved.  Each must apply, else the script stops (before changing anything) naming it.
 PATCHES = [
     # the cache module's folder is now bvi_lib/infra: the tree copy above it
     ("tests/test_sweep_cache.py", "src = Path(cache.__file__).resolve().parent.parent",
      "src = Path(cache.__file__).resolve().parents[2]"),
+    # the module of the function bvi.sweep (a bare "bvi_lib.sweep" is the function's name elsewhere)
+    ("tests/test_warm.py", 'assert got["sweep"] == "bvi_lib.sweep"', 'assert got["sweep"] == "bvi_lib.infra.sweep"'),
     # identify's lazy re-export of drive_by's names: its package is no longer bvi_lib
-    ("bvi_lib/analysis/identify.py", 'importlib.import_module(f"{__package__}.drive_by.{_DRIVE_BY[name]}")',
+    ("bvi_lib/identify.py", 'importlib.import_module(f"{__package__}.drive_by.{_DRIVE_BY[name]}")',
      'importlib.import_module(f"bvi_lib.studies.drive_by.{_DRIVE_BY[name]}")'),
     # the facade's lazily imported names
     ("bvi_lib/__init__.py", '_LAZY = {"sweep": "sweep", "SweepError": "sweep", "SweepResult": "sweep"}',
      '_LAZY = {"sweep": "infra.sweep", "SweepError": "infra.sweep", "SweepResult": "infra.sweep"}'),
     # the numba cache lies next to the kernels' sources
-    ("bvi_lib/solve/warm.py", "(``bvi_lib/__pycache__``", "(``bvi_lib/solve/__pycache__``"),
+    ("bvi_lib/warm.py", "(``bvi_lib/__pycache__``", "(``bvi_lib/solve/__pycache__``"),
 ]
 
 
@@ -497,6 +507,15 @@ def main(argv=None) -> int:
         if ch:
             others[path] = new
             log.append(f"{path.relative_to(root)}: {len(ch)} names in source cells ({', '.join(sorted(set(ch)))})")
+    for rel, old, new in PATCHES:
+        path = root / rel
+        texts = new_text if path in new_text else others
+        text = texts.get(path, path.read_text(encoding="utf-8") if path.is_file() else "")
+        if old not in text:
+            raise SystemExit(f"patch of {rel} does not apply: {old!r} not found (adapt PATCHES in "
+                             f"{Path(__file__).name}); nothing was changed")
+        texts[path] = text.replace(old, new)
+        log.append(f"patch {rel}: {old!r} -> {new!r}")
     for line in log:
         say(line)
     if args.dry_run:
@@ -520,14 +539,6 @@ def main(argv=None) -> int:
         mods = sorted(n.split(".", 1)[1] for n in MAPPING.values() if n.split(".")[0] == layer)
         (root / PKG / layer / "__init__.py").write_text(layer_init(layer, mods), encoding="utf-8")
         say(f"wrote {PKG}/{layer}/__init__.py ({', '.join(mods)})")
-    for rel, old, new in PATCHES:
-        p = root / rel
-        text = p.read_text(encoding="utf-8")
-        if old in text:
-            p.write_text(text.replace(old, new), encoding="utf-8")
-            say(f"patched {rel}: {old!r} -> {new!r}")
-        elif new not in text:
-            raise SystemExit(f"patch of {rel} does not apply: {old!r} not found (adapt PATCHES in {Path(__file__).name})")
     for ch in mutate_patch(root):
         say(f"tools/mutate.py: {ch}")
     # 5. facade, pyproject, README
