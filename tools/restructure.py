@@ -122,15 +122,19 @@ def git(root: Path, *args: str, check: bool = True) -> str:
 
 # -- the plan ---------------------------------------------------------------------------------
 
+#: The subpackages of the flat tree (they move whole).
+PACKAGES = ("thesis", "drive_by")
+
+
 def old_path(root: Path, old: str) -> Path:
     """The file or package folder of flat-tree module `old`."""
     base = root / PKG / Path(*old.split("."))
-    return base if base.is_dir() else base.with_suffix(".py")
+    return base if old in PACKAGES else base.with_suffix(".py")
 
 
 def new_path(root: Path, old: str) -> Path:
     base = root / PKG / Path(*MAPPING[old].split("."))
-    return base if old_path(root, old).is_dir() else base.with_suffix(".py")
+    return base if old in PACKAGES else base.with_suffix(".py")
 
 
 def map_module(name: str) -> str:
