@@ -35,6 +35,7 @@ import json
 import re
 import subprocess
 import sys
+import textwrap
 from pathlib import Path
 
 #: The layers, bottom up, with the one-line description their ``__init__.py`` and the README get.
@@ -341,20 +342,16 @@ PATCHES = [
 ]
 
 
-def mutate_patch(root: Path) -> list:
-    """tools/mutate.py names its modules by their file below bvi_lib/: give it the new paths."""
-    p = root / "tools" / "mutate.py"
-    if not p.is_file():
-        return []
-    text = p.read_text(encoding="utf-8")
-    changes = []
-    for old, new in MAPPING.items():
-        pat = f'    "{old}": ['
-        if pat in text:
-            text = text.replace(pat, f'    "{new.replace(".", "/")}": [')
-            changes.append(f"CORE {old} -> {new.replace('.', '/')}")
-    p.write_text(text, encoding="utf-8")
-    return changes
+def mutate_patch(text: str) -> str:
+    """tools/mutate.py names a module of the physics core by its file ``bvi_lib/<module>.py``: give it
+    each module's new path (its command line keeps the module names)."""
+    old = """f'only_mutate = ["bvi_lib/{module}.py"]\\n'"""
+    if old not in text:
+        raise SystemExit(f"tools/mutate.py: {old} not found (adapt mutate_patch); nothing was changed")
+    paths = "{\n" + "".join(f'    "{m}": "{n.replace(".", "/")}",\n' for m, n in MAPPING.items() if m not in PACKAGES) + "}"
+    text = text.replace(old, """f'only_mutate = ["bvi_lib/{PATH[module]}.py"]\\n'""")
+    return text.replace("\n\ndef workspace(", "\n#: Each module's file below bvi_lib/, without .py (issue 23, tools/restructure.py).\n"
+                        f"PATH = {paths}\n\n\ndef workspace(", 1)
 
 
 # -- 5. the facade, pyproject, README ---------------------------------------------------------
@@ -373,7 +370,8 @@ def write_moved_table(root: Path) -> None:
 
 def layer_init(layer: str, modules: list) -> str:
     listing = "\n".join(f"- :mod:`.{m}`" for m in modules)
-    return (f'"""Layer ``{layer}`` of :mod:`bvi_lib`: {LAYERS[layer]}.\n\n'
+    about = textwrap.fill(f"{LAYERS[layer][0].upper()}{LAYERS[layer][1:]}.", width=96)
+    return (f'"""Layer ``{layer}`` of :mod:`bvi_lib`.\n\n{about}\n\n'
             f"Its modules may import this layer and the layers below it only (tests/test_layers.py):\n\n"
             f"{listing}\n\nNothing is imported here: each module is imported on its own first use.\n\"\"\"\n")
 
@@ -520,6 +518,10 @@ def main(argv=None) -> int:
                              f"{Path(__file__).name}); nothing was changed")
         texts[path] = text.replace(old, new)
         log.append(f"patch {rel}: {old!r} -> {new!r}")
+    mutate = root / "tools" / "mutate.py"
+    if mutate.is_file():
+        others[mutate] = mutate_patch(others.get(mutate, mutate.read_text(encoding="utf-8")))
+        log.append("tools/mutate.py: each module's new file (PATH) in its only_mutate setting")
     for line in log:
         say(line)
     if args.dry_run:
@@ -543,8 +545,6 @@ def main(argv=None) -> int:
         mods = sorted(n.split(".", 1)[1] for n in MAPPING.values() if n.split(".")[0] == layer)
         (root / PKG / layer / "__init__.py").write_text(layer_init(layer, mods), encoding="utf-8")
         say(f"wrote {PKG}/{layer}/__init__.py ({', '.join(mods)})")
-    for ch in mutate_patch(root):
-        say(f"tools/mutate.py: {ch}")
     # 5. facade, pyproject, README
     write_moved_table(root)
     say(f"wrote {PKG}/moved.py: {len(MAPPING)} old paths")
