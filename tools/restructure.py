@@ -452,6 +452,11 @@ def check_flat(root: Path) -> str:
         if extra:
             return (f"modules not in MAPPING: {extra}; add each to MAPPING in {Path(__file__).name} "
                     "(the layer its imports allow), then run again")
+        files = sorted(f for f in git(root, "ls-files", PKG).splitlines()
+                       if not f.endswith(".py") and f.count("/") == 1)
+        if files:
+            return (f"files other than modules at the top of {PKG}/: {files}; the module that reads "
+                    "each one must find it after the move (move it with that module and extend this script)")
         return "flat"
     return f"half restructured (moved: {done}; not moved: {todo}); git reset --hard && git clean -fd, then run again"
 
