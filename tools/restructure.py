@@ -105,7 +105,7 @@ ROOT_MODULES = ("__init__", "__main__", "moved")
 FACADE_FUNCTIONS = ("simulate", "sweep")
 
 #: Files whose old names are meant: the alias table and the tests of old paths (and this script).
-KEEP_OLD_NAMES = ("bvi_lib/moved.py", "tests/test_layers.py", "tools/restructure.py")
+KEEP_OLD_NAMES = ("bvi_lib/moved.py", "tests/test_layers.py", "tests/test_restructure.py", "tools/restructure.py")
 
 PKG = "bvi_lib"
 
