@@ -36,6 +36,7 @@ def test_module_map():
     ("import bvi_lib.simulate as sim", "import bvi_lib.solve.simulate as sim"),
     ("see :func:`bvi_lib.simulate` and bvi_lib.sweep.", "see :func:`bvi_lib.simulate` and bvi_lib.sweep."),
     (":mod:`bvi_lib.sweep` is", ":mod:`bvi_lib.infra.sweep` is"),
+    ('importlib.import_module("bvi_lib.sweep")', 'importlib.import_module("bvi_lib.infra.sweep")'),
     ("bvi_lib.simulate.check_time_step(x)", "bvi_lib.solve.simulate.check_time_step(x)"),
     ("from bvi_lib.thesis import half_car", "from bvi_lib.studies.thesis import half_car"),
     ("bvi_lib.road.RoadProfile, bvi_lib.road_record", "bvi_lib.model.road.RoadProfile, bvi_lib.model.road_record"),

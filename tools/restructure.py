@@ -251,7 +251,7 @@ def _old_names() -> list:
     return sorted(MAPPING, key=len, reverse=True)
 
 
-NAME_RE = re.compile(r"(?<![\w.])(?P<pre>(?:import\s+|:mod:`~?)?)bvi_lib\.(?P<old>" + "|".join(
+NAME_RE = re.compile(r"(?P<pre>(?:(?<![\w.])import\s+|:mod:`~?|import_module\([\"'])?)(?<![\w.])bvi_lib\.(?P<old>" + "|".join(
     re.escape(n) for n in _old_names()) + r")(?P<post>(?![\w])(?:\.[A-Za-z_]|\s+import\b)?)")
 
 PATH_RE = re.compile(r"(?<![\w/])bvi_lib/(?P<old>" + "|".join(re.escape(n) for n in _old_names()) +
