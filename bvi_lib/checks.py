@@ -120,8 +120,15 @@ def check_array(name: str, value, ndim: int | None = 1, finite: bool = True) -> 
     if value is None or isinstance(value, (str, bytes, dict)):
         raise TypeError(f"{name} must be an array of numbers, got {_kind(value)}")
     try:
-        a = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
+        raw = np.asarray(value)
+        if raw.dtype.kind == "c":
+            raise TypeError(f"{name} must hold real numbers, got complex values")
+        if raw.dtype.kind not in "biuf":
+            raise ValueError
+        a = raw.astype(float)
+    except (TypeError, ValueError) as exc:
+        if "complex" in str(exc):
+            raise
         raise TypeError(f"{name} must be an array of numbers, got {_kind(value)}") from None
     if ndim == 1:
         a = np.atleast_1d(a)
@@ -150,3 +157,70 @@ def check_instance(name: str, value, types, hint: str = ""):
         names = " or ".join(t.__name__ for t in (types if isinstance(types, tuple) else (types,)))
         raise TypeError(f"{name} must be a {names}{' ' + hint if hint else ''}, got {_kind(value)}")
     return value
+
+
+def check_callable(name: str, value, hint: str = ""):
+    """`value` if it can be called (a class is refused: an instance, a function or a lambda is meant)."""
+    if not callable(value) or isinstance(value, type):
+        raise TypeError(f"{name} must be a callable{' ' + hint if hint else ''}, got {_kind(value)}")
+    return value
+
+
+def check_text(name: str, value, allow_empty: bool = False) -> str:
+    """A ``str`` (non-empty unless `allow_empty`)."""
+    if not isinstance(value, str):
+        raise TypeError(f"{name} must be a str, got {_kind(value)}")
+    if not allow_empty and not value.strip():
+        raise ValueError(f"{name} must be a non-empty str, got {value!r}")
+    return value
+
+
+def check_path(name: str, value, must_exist: bool = False, folder: bool = True):
+    """A :class:`pathlib.Path` from a non-empty str or path-like (``''`` would mean the working folder);
+    with `must_exist` the folder must exist; a folder argument that names an existing file is refused."""
+    import os
+    from pathlib import Path
+
+    if not isinstance(value, (str, os.PathLike)):
+        raise TypeError(f"{name} must be a folder path (str or pathlib.Path), got {_kind(value)}")
+    if isinstance(value, str) and not value.strip():
+        raise ValueError(f"{name} must be a folder path, got the empty string (give '.' for the working folder)")
+    p = Path(value)
+    if must_exist and not p.exists():
+        raise ValueError(f"{name} {str(p)!r} does not exist")
+    if folder and p.exists() and not p.is_dir():
+        raise ValueError(f"{name} {str(p)!r} is a file, not a folder")
+    return p
+
+
+def check_band(name: str, value, hi: float) -> tuple:
+    """``(f_lo, f_hi)``: two finite frequencies with ``0 <= f_lo < f_hi < hi`` (Hz; `hi` the Nyquist frequency)."""
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__"):
+        raise TypeError(f"{name} must be a pair (f_lo, f_hi) of frequencies in Hz, got {_kind(value)}")
+    if len(value) != 2:
+        raise ValueError(f"{name} must be a pair (f_lo, f_hi) of frequencies in Hz, got {len(value)} values")
+    lo = check_real(f"{name}[0] (f_lo [Hz])", value[0], 0.0)
+    f_hi = check_real(f"{name}[1] (f_hi [Hz])", value[1], 0.0)
+    if not lo < f_hi < hi:
+        raise ValueError(f"{name} must satisfy 0 <= f_lo < f_hi < Nyquist = {hi:g} Hz, got {tuple(value)}")
+    return lo, f_hi
+
+
+def check_ints(name: str, value, lo=None, hi=None, min_size: int = 1) -> list:
+    """A list of integers in [lo, hi] from a sequence (not a str, not a single number), at least `min_size` long."""
+    if isinstance(value, (str, bytes, dict)) or not hasattr(value, "__iter__"):
+        raise TypeError(f"{name} must be a sequence of integers{_range(lo, hi, False, False)}, got {_kind(value)}")
+    out = [check_int(f"{name}[{i}]", v, lo, hi) for i, v in enumerate(value)]
+    if len(out) < min_size:
+        raise ValueError(f"{name} must hold at least {min_size} integer{'s' if min_size > 1 else ''}, got none")
+    return out
+
+
+def check_reals(name: str, value, lo=None, hi=None, min_size: int = 1, lo_open: bool = False) -> list:
+    """A list of finite reals in [lo, hi] from a sequence (not a str, not a single number)."""
+    if isinstance(value, (str, bytes, dict)) or not hasattr(value, "__iter__"):
+        raise TypeError(f"{name} must be a sequence of numbers{_range(lo, hi, lo_open, False)}, got {_kind(value)}")
+    out = [check_real(f"{name}[{i}]", v, lo, hi, lo_open=lo_open) for i, v in enumerate(value)]
+    if len(out) < min_size:
+        raise ValueError(f"{name} must hold at least {min_size} number{'s' if min_size > 1 else ''}, got none")
+    return out

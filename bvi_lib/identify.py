@@ -56,7 +56,9 @@ from pathlib import Path
 import numpy as np
 
 from .cache import cached
-from .checks import check_choice, check_instance, check_int, check_number
+from .bridge import Bridge
+from .checks import (check_array, check_band, check_bool, check_callable, check_choice, check_instance,
+                     check_int, check_number, check_path, check_real, check_seed)
 from .contact import contact_transfer
 from .modal import modal_analysis
 from .precompute import Precomputation
@@ -105,20 +107,17 @@ def features(record, dt: float, band=(0.0, 8.5), n_bands: int | None = None, res
     ndarray, shape (n_bands,)
         ``log`` of the mean squared amplitude ((m/s^2)^2) in each band.
     """
-    a = np.asarray(record, dtype=float)
-    if a.ndim != 1 or a.size < 16:
-        raise ValueError(f"a pass record must be a 1-D array of at least 16 samples, got shape {a.shape}")
-    if not np.all(np.isfinite(a)):
-        raise ValueError("a pass record contains NaN or inf")
-    f_lo, f_hi = (float(b) for b in band)
-    if not 0.0 <= f_lo < f_hi < 0.5 / dt:
-        raise ValueError(f"band must satisfy 0 <= f_lo < f_hi < Nyquist = {0.5 / dt:g} Hz, got {band}")
+    a = _record("record", record)
+    dt = check_number("dt [s]", dt)
+    f_lo, f_hi = check_band("band", band, 0.5 / dt)
     w = np.hanning(a.size)
     spec = np.abs(np.fft.rfft((a - a.mean()) * w)) * 2.0 / w.sum()
     f = np.fft.rfftfreq(a.size, dt)
+    check_choice("response", response, ("body", "contact"))
     if response == "contact":
         if vehicle is None:
             raise ValueError("response='contact' needs the vehicle (a QuarterCar)")
+        check_instance("vehicle", vehicle, QuarterCar, "(the contact-point relation is written for a quarter car)")
         spec = spec * np.abs(contact_transfer(f, vehicle))
     elif response != "body":
         raise ValueError(f"response must be 'body' or 'contact', got {response!r}")
@@ -139,6 +138,14 @@ def features(record, dt: float, band=(0.0, 8.5), n_bands: int | None = None, res
                              f"({a.size * dt:.3g} s) resolves {1 / (a.size * dt):.3g} Hz; use fewer bands")
         out[b] = np.log(np.mean(spec[sel] ** 2) + 1e-300)
     return out
+
+
+def _record(name: str, record) -> np.ndarray:
+    """A pass record: a real, finite 1-D array of at least 16 samples (m/s^2)."""
+    a = check_array(name, record, ndim=None)
+    if a.ndim != 1 or a.size < 16:
+        raise ValueError(f"{name} (a pass record) must be a 1-D array of at least 16 samples, got shape {a.shape}")
+    return a
 
 
 @dataclass(frozen=True)
@@ -170,9 +177,13 @@ class SyntheticLikelihood:
 
     @classmethod
     def fit(cls, table_levels, samples, settings=None) -> "SyntheticLikelihood":
-        levels = np.asarray(table_levels, dtype=float)
-        Y = np.asarray(samples, dtype=float)
+        levels = check_array("table_levels", table_levels, finite=False)
+        Y = check_array("samples", samples, ndim=None, finite=False)
+        if Y.ndim != 3:
+            raise ValueError(f"samples must have shape (n_levels, n_sims, n_bands), got {Y.shape}")
         n_lv, n_sims, n_b = Y.shape
+        if levels.size != n_lv:
+            raise ValueError(f"table_levels holds {levels.size} levels, samples {n_lv} (its first axis)")
         deg = min(MU_DEGREE, n_lv - 1)
         V = np.vander(levels / 100.0, deg + 1, increasing=True)               # (n_lv, deg+1)
         coef, *_ = np.linalg.lstsq(V, Y.mean(axis=1), rcond=None)
@@ -193,12 +204,12 @@ class SyntheticLikelihood:
 
     def mu(self, levels) -> np.ndarray:
         """Mean features at `levels`, shape (n, n_bands)."""
-        V = np.vander(np.atleast_1d(np.asarray(levels, dtype=float)) / 100.0, self.coef.shape[0], increasing=True)
+        V = np.vander(check_array("levels", levels) / 100.0, self.coef.shape[0], increasing=True)
         return V @ self.coef
 
     def log_likelihood(self, Y, levels) -> np.ndarray:
         """Log-likelihood (up to a constant) of the passes' features `Y` (N, n_bands) at `levels`."""
-        Y = np.atleast_2d(np.asarray(Y, dtype=float))
+        Y = np.atleast_2d(check_array("Y (features)", Y, ndim=None, finite=False))
         if Y.ndim != 2 or Y.shape[1] != self.cov.shape[0]:
             raise ValueError(f"features must have shape (n_passes, {self.cov.shape[0]}) for this likelihood, "
                              f"got {Y.shape}")
@@ -233,6 +244,20 @@ class Posterior:
     n_passes: int
     likelihood: SyntheticLikelihood = field(repr=False, default=None)
 
+    def __post_init__(self):
+        levels = check_array("levels", self.levels, ndim=None)
+        if levels.ndim != 1 or levels.size < 2 or not np.all(np.diff(levels) > 0):
+            raise ValueError(f"levels must be an increasing 1-D grid of at least 2 finite values, got shape "
+                             f"{levels.shape}")
+        d = check_array("density", self.density, ndim=None)
+        if d.shape != levels.shape:
+            raise ValueError(f"density must have the shape of levels {levels.shape}, got {d.shape}")
+        if np.any(d < 0) or not np.any(d > 0):
+            raise ValueError("density must be >= 0 everywhere and > 0 somewhere")
+        check_int("n_passes", self.n_passes, 0)
+        object.__setattr__(self, "levels", levels)
+        object.__setattr__(self, "density", d)
+
     @property
     def mean(self) -> float:
         """Posterior mean (%)."""
@@ -245,6 +270,7 @@ class Posterior:
 
     def cdf(self, level) -> np.ndarray:
         """Posterior probability of a level below `level`."""
+        level = check_array("level [%]", level, ndim=None)
         c = _cumulative(self.levels, self.density)
         return np.interp(level, self.levels, c)
 
@@ -276,6 +302,7 @@ def _invert(c, x, q):
 
 def posterior(Y, likelihood: SyntheticLikelihood, levels) -> Posterior:
     """Posterior from the features `Y` (N, n_bands) of N passes (uniform prior on `levels`)."""
+    check_instance("likelihood", likelihood, SyntheticLikelihood, "(from synthetic_likelihood)")
     levels = _check_levels(levels)
     ll = likelihood.log_likelihood(Y, levels)
     if not np.all(np.isfinite(ll)):
@@ -286,7 +313,7 @@ def posterior(Y, likelihood: SyntheticLikelihood, levels) -> Posterior:
 
 
 def _check_levels(levels) -> np.ndarray:
-    levels = np.asarray(levels, dtype=float)
+    levels = check_array("levels", levels, ndim=None, finite=False)
     if levels.ndim != 1 or levels.size < 3 or not np.all(np.diff(levels) > 0) or not np.all(np.isfinite(levels)):
         raise ValueError("levels must be an increasing 1-D grid of at least 3 finite prestress levels (%)")
     if levels[0] < 0:
@@ -330,23 +357,27 @@ class PassModel:
         check_int("n_modes", self.n_modes, 1, 400)
         if self.n_bands is not None:
             check_int("n_bands", self.n_bands, 1, 4096)
-        lo, hi = (float(b) for b in self.band)
-        if not 0.0 <= lo < hi < 0.5 / self.dt:
-            raise ValueError(f"band must satisfy 0 <= f_lo < f_hi < Nyquist = {0.5 / self.dt:g} Hz, got {self.band}")
-        if not callable(self.bridge_of) or not callable(self.road_of):
-            raise TypeError("bridge_of (level -> Bridge) and road_of (seed -> RoadProfile) must be callables")
+        object.__setattr__(self, "band", check_band("band", self.band, 0.5 / self.dt))
+        check_callable("bridge_of", self.bridge_of, "level (%) -> Bridge")
+        check_callable("road_of", self.road_of, "seed -> RoadProfile")
+        bridge = check_instance("bridge_of(100.0)", self.bridge_of(100.0), Bridge, "(bridge_of maps a level to a Bridge)")
         # samples of a pass record, entry to exit of the axle: L / (v dt) + 1 (computed once: a Bridge costs ms)
-        object.__setattr__(self, "n_record", int(round(self.bridge_of(100.0).length / (self.speed * self.dt))) + 1)
+        object.__setattr__(self, "n_record", int(round(bridge.length / (self.speed * self.dt))) + 1)
 
     def tables(self, level: float) -> Precomputation:
-        return Precomputation(modal_analysis(self.bridge_of(float(level)), self.n_modes))
+        level = check_real("level [%]", level, 0.0)
+        return Precomputation(modal_analysis(check_instance(f"bridge_of({level:g})", self.bridge_of(level), Bridge),
+                                             self.n_modes))
 
     def record(self, tables: Precomputation, seed_sequence) -> np.ndarray:
         """One simulated pass record (body acceleration on the bridge + noise), seeded."""
+        check_instance("tables", tables, Precomputation, "(from PassModel.tables(level))")
+        check_instance("seed_sequence", seed_sequence, np.random.SeedSequence)
         road_seed, noise_seed = seed_sequence.spawn(2)
         road = self.road_of(road_seed)
         with warnings.catch_warnings():
-            warnings.simplefilter("ignore", UserWarning)          # coarse-dt notes for modes above the band
+            # coarse-dt notes for modes above the band; every other warning (a road shorter than the bridge) passes
+            warnings.filterwarnings("ignore", message=r"dt = .* is coarse for", category=UserWarning)
             res = simulate(tables.bridge, self.vehicle, self.speed, dt=self.dt, modes=tables, road=road,
                            approach_length=self.approach_length, initial=self.initial)
         a = res.vehicle_acceleration[res.bridge_record()]
@@ -363,8 +394,10 @@ class PassModel:
     def passes(self, level: float, n: int, seed) -> list:
         """`n` synthetic pass records (each (n_record,)) at `level`, roads and noise from the
         children of ``SeedSequence(seed)``."""
+        n = check_int("n", n, 1, 100000)
+        root = seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(check_seed("seed", seed)[0])
         tables = self.tables(level)
-        return [self.record(tables, s) for s in np.random.SeedSequence(seed).spawn(check_int("n", n, 1, 100000))]
+        return [self.record(tables, s) for s in root.spawn(n)]
 
     def key(self, levels) -> dict:
         """What a likelihood table depends on (exact, for the cache)."""
@@ -396,13 +429,19 @@ def synthetic_likelihood(model: PassModel, table_levels=None, n_sims: int = 100,
         Folder for the disk cache (:func:`bvi_lib.cache.cached`) and the
         resumable sweep store; the table is also kept in memory for the process.
     """
+    check_instance("model", model, PassModel)
     table_levels = np.arange(0.0, 140.0 + 1e-9, TABLE_STEP) if table_levels is None else \
-        np.asarray(table_levels, dtype=float)
+        check_array("table_levels", table_levels, finite=False)
     if table_levels.ndim != 1 or np.unique(table_levels).size < MU_DEGREE + 1 or not np.all(np.isfinite(table_levels)) \
             or table_levels.min() < 0:
         raise ValueError(f"table_levels must hold at least {MU_DEGREE + 1} distinct finite levels >= 0 % "
                          f"(mu is a degree-{MU_DEGREE} polynomial), got {table_levels}")
     n_sims = check_int("n_sims", n_sims, 8, 100000)
+    seed = check_int("seed", seed, 0)
+    if cache_dir is not None:
+        cache_dir = check_path("cache_dir", cache_dir)
+    if progress is not None:
+        check_bool("progress", progress)
     key = dict(model.key(table_levels), table_levels=list(table_levels), n_sims=n_sims, seed=int(seed))
     memo_key = hashlib.sha256(repr(sorted(key.items())).encode()).hexdigest()
     if memo_key in _MEMO:
@@ -464,14 +503,18 @@ def prestress_posterior(passes, vehicle, speed: float, dt: float, bridge_of, roa
         ``.levels``, ``.density``, ``.mean``, ``.map``, ``.interval(0.95)``.
     """
     check_instance("vehicle", vehicle, QuarterCar, "(drive-by identification is written for a quarter car)")
-    if not callable(bridge_of) or not callable(road_of):
-        raise TypeError("bridge_of (level -> Bridge) and road_of (seed -> RoadProfile) must be callables")
+    check_callable("bridge_of", bridge_of, "level (%) -> Bridge")
+    check_callable("road_of", road_of, "seed -> RoadProfile")
     levels = _check_levels(levels)
     if isinstance(passes, np.ndarray) and passes.ndim == 1:
         passes = [passes]
-    passes = list(passes)
+    if isinstance(passes, (str, bytes, dict)) or not hasattr(passes, "__iter__"):
+        raise TypeError(f"passes must be a list of pass records (1-D arrays, m/s^2), got {type(passes).__name__}")
+    passes = [_record(f"passes[{j}]", rec) for j, rec in enumerate(passes)]
     if not passes:
         raise ValueError("passes must hold at least one record")
+    check_int("n_sims", n_sims, 8, 100000)
+    check_int("seed", seed, 0)
     noise_std = check_number("noise_std [m/s^2]", noise_std, positive=False)
     model = PassModel(vehicle, check_number("speed [m/s]", speed), check_number("dt [s]", dt), bridge_of, road_of,
                       noise_std, tuple(band), n_bands, response, n_modes, approach_length, initial)

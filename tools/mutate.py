@@ -39,7 +39,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 
-#: The physics core (identify is being rewritten) and the unit tests that exercise each module.
+#: The physics core and the unit tests that exercise each module.
 CORE = {
     "bridge": ["tests/test_bridge.py", "tests/test_bad_input.py"],
     "statics": ["tests/test_statics.py"],
@@ -50,6 +50,7 @@ CORE = {
     "road": ["tests/test_road.py"],
     "vehicles": ["tests/test_vehicles.py"],
     "metrics": ["tests/test_metrics.py"],
+    "identify": ["tests/test_identify.py"],
 }
 
 
