@@ -23,14 +23,17 @@ from __future__ import annotations
 
 import numpy as np
 
-from .checks import check_instance, check_number
+from .checks import check_array, check_instance, check_number
 from .vehicles import QuarterCar
 
 
 def contact_transfer(f, vehicle: QuarterCar) -> np.ndarray:
     """``U_c''/Z''`` at frequencies `f` (Hz), shape of `f`, complex (module docstring)."""
     check_instance("vehicle", vehicle, QuarterCar, "(the contact-point relation is written for a quarter car)")
-    w = 2 * np.pi * np.asarray(f, dtype=float)
+    f = check_array("f [Hz]", f, ndim=None)
+    if np.any(f < 0):
+        raise ValueError(f"f [Hz] must be >= 0, got values down to {f.min():g}")
+    w = 2 * np.pi * f
     m, k, c = vehicle.mv, vehicle.kv, vehicle.cv
     return (k - m * w**2 + 1j * w * c) / (k + 1j * w * c)
 
@@ -57,11 +60,9 @@ def contact_acceleration(a_body, dt: float, vehicle: QuarterCar) -> np.ndarray:
     """
     check_instance("vehicle", vehicle, QuarterCar, "(the contact-point relation is written for a quarter car)")
     dt = check_number("dt [s]", dt)
-    g = np.asarray(a_body, dtype=float)
+    g = check_array("a_body [m/s^2]", a_body, ndim=None)
     if g.ndim != 1 or g.size < 3:
         raise ValueError(f"a_body must be a 1-D record of at least 3 samples, got shape {g.shape}")
-    if not np.all(np.isfinite(g)):
-        raise ValueError("a_body contains NaN or inf")
     m, k, c = vehicle.mv, vehicle.kv, vehicle.cv
     g1 = np.gradient(g, dt, edge_order=2)
     g2 = np.gradient(g1, dt, edge_order=2)

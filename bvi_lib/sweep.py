@@ -86,6 +86,7 @@ import pandas as pd
 from tqdm.std import tqdm
 
 from . import cluster
+from .checks import check_bool, check_int, check_path, check_real, check_text
 from .cache import (CacheWarning, clean_stale_temporaries, from_storable, key_string, packed, to_storable,
                     write_atomic)
 
@@ -114,6 +115,7 @@ def chunk_size(n_points: int, n_workers: int) -> int:
     400 crossings on 2 workers give chunks of 25 (about 0.1-0.3 s of work
     each, against a per-task overhead of a few ms) and 16 tasks.
     """
+    n_points, n_workers = check_int("n_points", n_points, 0), check_int("n_workers", n_workers, 0)
     return max(1, math.ceil(n_points / (CHUNKS_PER_WORKER * max(1, n_workers))))
 
 
@@ -292,25 +294,56 @@ def _check(func, grid, progress, retries, chunk, timeout):
     if not isinstance(grid, dict):
         raise TypeError(f"grid must be a dict {{name: sequence of values}}, got {type(grid).__name__}")
     for k, v in grid.items():
+        if not isinstance(k, str) or not k.isidentifier():
+            raise TypeError(f"grid keys must be parameter names of func (identifiers), got {k!r}")
         if isinstance(v, (str, bytes)) or not hasattr(v, "__iter__"):
             raise TypeError(f"grid[{k!r}] must be a sequence of values, got {v!r:.40}")
     if "seed_sequence" in grid:
         raise ValueError("'seed_sequence' is the keyword sweep(seed=...) passes; rename that grid entry")
     if progress is not None and not isinstance(progress, bool):
         raise TypeError(f"progress must be True, False or None, got {progress!r}")
-    if not isinstance(retries, int) or isinstance(retries, bool) or retries < 0:
-        raise ValueError(f"retries must be an int >= 0, got {retries!r}")
-    if chunk is not None and (not isinstance(chunk, int) or isinstance(chunk, bool) or chunk < 1):
-        raise ValueError(f"chunk_size must be an int >= 1, got {chunk!r}")
+    check_int("retries", retries, 0)
+    if chunk is not None:
+        check_int("chunk_size", chunk, 1)
     if timeout is None:
         raw = os.environ.get(TIMEOUT_ENV, "1800")
         try:
             timeout = float(raw)
         except ValueError:
             raise ValueError(f"{TIMEOUT_ENV} must be a number of seconds > 0, got {raw!r}") from None
-    if not (isinstance(timeout, (int, float)) and timeout > 0):
-        raise ValueError(f"timeout must be a number of seconds > 0, got {timeout!r}")
-    return float(timeout)
+        if not 0 < timeout < math.inf:
+            raise ValueError(f"{TIMEOUT_ENV} must be a number of seconds > 0, got {raw!r}")
+    return check_real("timeout [s]", timeout, 0.0, lo_open=True)
+
+
+def _check_call(func, names, seeded: bool) -> None:
+    """Refuse, before any point runs, a grid whose names `func` cannot take (or misses a required one)."""
+    import inspect
+
+    try:
+        sig = inspect.signature(func)
+    except (TypeError, ValueError):                 # builtins without a signature: let the points tell
+        return
+    kw = dict.fromkeys(names)
+    if seeded:
+        kw["seed_sequence"] = None
+    try:
+        sig.bind(**kw)
+    except TypeError as exc:
+        raise TypeError(f"grid names {list(names)}{' + seed_sequence' if seeded else ''} do not fit "
+                        f"func{sig}: {exc}") from None
+
+
+def _check_seed(seed):
+    """sweep's seed: None, an int >= 0, a sequence of them or a SeedSequence (never a bool)."""
+    if seed is None or isinstance(seed, np.random.SeedSequence):
+        return seed
+    items = list(seed) if isinstance(seed, (list, tuple, np.ndarray)) else [seed]
+    for v in items:
+        check_int("seed", v, 0)
+    if not items:
+        raise ValueError("seed must be an int >= 0, a non-empty sequence of them or a SeedSequence, got []")
+    return seed
 
 
 def _fingerprint(func, names, combos, seed, key) -> str:
@@ -372,6 +405,21 @@ def sweep(func, grid: dict, progress: bool | None = None, desc: str = "", *, see
         If no chunk finished within `timeout`.
     """
     timeout = _check(func, grid, progress, retries, chunk_size, timeout)
+    desc = check_text("desc", desc, allow_empty=True)
+    serial = check_bool("serial", serial)
+    seed = _check_seed(seed)
+    if store is not None:
+        store = check_path("store", store)
+    if key is not None:
+        try:
+            key_string(key)
+        except TypeError as exc:
+            raise TypeError(f"key must be a dict of JSON-exact values: {exc}") from None
+    _check_call(func, list(grid), seed is not None)
+    for k, v in grid.items():
+        if hasattr(v, "__len__") and len(v) == 0:
+            warnings.warn(f"grid[{k!r}] is empty: the sweep has no points and returns no rows", UserWarning,
+                          stacklevel=2)
     names = list(grid)
     combos = list(itertools.product(*(list(grid[n]) for n in names)))
     params = [dict(zip(names, c)) for c in combos]
