@@ -224,3 +224,18 @@ def check_reals(name: str, value, lo=None, hi=None, min_size: int = 1, lo_open: 
     if len(out) < min_size:
         raise ValueError(f"{name} must hold at least {min_size} number{'s' if min_size > 1 else ''}, got none")
     return out
+
+
+def check_keywords(name: str, func, names) -> None:
+    """Refuse, before anything runs, a callable `func` that cannot be called with the keywords `names`
+    (an unknown one, or a required parameter missing).  Callables without a signature pass."""
+    import inspect
+
+    try:
+        sig = inspect.signature(func)
+    except (TypeError, ValueError):
+        return
+    try:
+        sig.bind(**dict.fromkeys(names))
+    except TypeError as exc:
+        raise TypeError(f"{name}{sig} cannot be called with the keywords {list(names)}: {exc}") from None

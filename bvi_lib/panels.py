@@ -57,6 +57,9 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from PIL import Image as PILImage
 
+from .checks import (check_array, check_bool, check_callable, check_choice, check_instance, check_int,
+                     check_keywords, check_real, check_text)
+
 #: Environment variable choosing how :meth:`Panel.show` renders: ``live``
 #: (default: ipywidgets) or ``static`` (a PNG of the default state).
 PANELS_ENV = "BVI_PANELS"
@@ -103,12 +106,21 @@ class Control:
     fmt: str = ""
 
     def __post_init__(self):
+        check_text("name", self.name)
+        if not self.name.isidentifier():
+            raise ValueError(f"name must be a keyword of the compute function (an identifier), got {self.name!r}")
+        check_text("label", self.label, allow_empty=True)
+        check_text("fmt", self.fmt, allow_empty=True)
         if self.kind not in ("slider", "log", "choice"):
             raise ValueError(f"kind must be 'slider', 'log' or 'choice', got {self.kind!r}")
         if self.kind == "choice":
+            if not self.options:
+                raise ValueError(f"control {self.name!r}: options must hold at least one choice")
             if self.default not in self.options:
                 raise ValueError(f"control {self.name!r}: default {self.default!r} not in {self.options}")
         else:
+            for what in ("default", "lo", "hi", "step"):
+                check_real(f"control {self.name!r}: {what}", getattr(self, what))
             if not (self.lo < self.hi and self.step > 0):
                 raise ValueError(f"control {self.name!r}: need lo < hi and step > 0, "
                                  f"got lo={self.lo!r}, hi={self.hi!r}, step={self.step!r}")
@@ -145,6 +157,15 @@ class Control:
         rng = f"{self.lo:{fmt}}-{self.hi:{fmt}}"
         step = f"{self.step:g} decades" if self.kind == "log" else f"{self.step:g}"
         return f"{self.label} {self.default:{fmt}} ({rng}, step {step})"
+
+    def check(self, value):
+        """`value` if this control can take it (a choice among the options; a number in [lo, hi])."""
+        what = f"{self.name} ({self.label})" if self.label else self.name
+        if self.kind == "choice":
+            return check_choice(what, value, self.options)
+        if self.is_int:
+            return check_int(what, value, self.lo, self.hi)
+        return check_real(what, value, self.lo, self.hi)
 
     def extremes(self) -> tuple:
         """The values a test must try besides the default: both ends, or every option."""
@@ -194,7 +215,9 @@ def steady_ylim(ax, *arrays, margin: float = 0.08, fill: float = 0.4) -> None:
     previous state and the new one compare by eye, while a large change
     (another speed, another vehicle) never leaves the curves squashed flat.
     """
-    vals = [np.asarray(a, dtype=float).ravel() for a in arrays]
+    check_real("margin", margin, 0.0)
+    check_real("fill", fill, 0.0, 1.0)
+    vals = [check_array(f"arrays[{i}]", a, ndim=None, finite=False).ravel() for i, a in enumerate(arrays)]
     vals = [v[np.isfinite(v)] for v in vals]
     vals = [v for v in vals if v.size]
     if not vals:
@@ -243,14 +266,30 @@ class Panel:
     """
 
     def __init__(self, compute, view, controls, inactive=None, dpi=90, name="panel", memory=64, fixed=None):
+        check_callable("compute", compute, "(keyword per control -> data)")
+        check_instance("view", view, View, "(a subclass of bvi_lib.panels.View)")
+        if isinstance(controls, (str, bytes, dict)) or not hasattr(controls, "__iter__"):
+            raise TypeError(f"controls must be a list of Control, got {type(controls).__name__}")
+        controls = tuple(controls)
+        for i, c in enumerate(controls):
+            check_instance(f"controls[{i}]", c, Control, "(Control.slider, .log or .choice)")
+        if not controls:
+            raise ValueError("controls must hold at least one Control")
+        if fixed is not None and not isinstance(fixed, dict):
+            raise TypeError(f"fixed must be a dict {{keyword: value}} or None, got {type(fixed).__name__}")
+        if inactive is not None:
+            check_callable("inactive", inactive, "(values -> set of control names)")
         self.compute, self.view = compute, view
         self.fixed = dict(fixed or {})
-        self.controls = tuple(controls)
+        self.controls = controls
         names = [c.name for c in self.controls]
         if len(set(names)) != len(names):
             raise ValueError(f"control names must be unique, got {names}")
+        check_keywords("compute", compute, names + [k for k in self.fixed if k not in names])
         self.inactive = inactive or (lambda values: set())
-        self.dpi, self.name, self.memory = float(dpi), str(name), int(memory)
+        self.dpi = check_real("dpi", dpi, 0.0, 1000.0, lo_open=True)
+        self.name = check_text("name", name)
+        self.memory = check_int("memory (states remembered)", memory, 1)
         self._memo = {}
         self._fig = None
         self._background = None
@@ -270,6 +309,8 @@ class Panel:
         unknown = set(values) - set(self.defaults) - set(self.fixed)
         if unknown:
             raise TypeError(f"unknown panel control(s) {sorted(unknown)}; controls: {sorted(self.defaults)}")
+        controls = {c.name: c for c in self.controls}
+        values = {k: controls[k].check(v) if k in controls else v for k, v in values.items()}
         return {**self.fixed, **self.defaults, **values}
 
     def data(self, **values):
@@ -421,6 +462,7 @@ class Panel:
         """
         if live is None:
             live = live_default()
+        check_bool("live", live)
         if live:
             display(self.widget())
         else:

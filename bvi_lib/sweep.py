@@ -86,7 +86,7 @@ import pandas as pd
 from tqdm.std import tqdm
 
 from . import cluster
-from .checks import check_bool, check_int, check_path, check_real, check_text
+from .checks import check_bool, check_int, check_keywords, check_path, check_real, check_text
 from .cache import (CacheWarning, clean_stale_temporaries, from_storable, key_string, packed, to_storable,
                     write_atomic)
 
@@ -316,24 +316,6 @@ def _check(func, grid, progress, retries, chunk, timeout):
     return check_real("timeout [s]", timeout, 0.0, lo_open=True)
 
 
-def _check_call(func, names, seeded: bool) -> None:
-    """Refuse, before any point runs, a grid whose names `func` cannot take (or misses a required one)."""
-    import inspect
-
-    try:
-        sig = inspect.signature(func)
-    except (TypeError, ValueError):                 # builtins without a signature: let the points tell
-        return
-    kw = dict.fromkeys(names)
-    if seeded:
-        kw["seed_sequence"] = None
-    try:
-        sig.bind(**kw)
-    except TypeError as exc:
-        raise TypeError(f"grid names {list(names)}{' + seed_sequence' if seeded else ''} do not fit "
-                        f"func{sig}: {exc}") from None
-
-
 def _check_seed(seed):
     """sweep's seed: None, an int >= 0, a sequence of them or a SeedSequence (never a bool)."""
     if seed is None or isinstance(seed, np.random.SeedSequence):
@@ -415,7 +397,7 @@ def sweep(func, grid: dict, progress: bool | None = None, desc: str = "", *, see
             key_string(key)
         except TypeError as exc:
             raise TypeError(f"key must be a dict of JSON-exact values: {exc}") from None
-    _check_call(func, list(grid), seed is not None)
+    check_keywords("func", func, list(grid) + (["seed_sequence"] if seed is not None else []))
     for k, v in grid.items():
         if hasattr(v, "__len__") and len(v) == 0:
             warnings.warn(f"grid[{k!r}] is empty: the sweep has no points and returns no rows", UserWarning,
