@@ -31,6 +31,8 @@ def main(argv=None) -> int:
         try:
             return reproduce(out_dir=args.output, only=args.only, timeout=args.cell_timeout, in_place=args.in_place,
                              n_jobs=args.jobs, wait_for_lock=args.lock_timeout)
+        except (TypeError, ValueError) as exc:    # a bad option value (unknown --only name, -j 0): as argparse's
+            rep.error(str(exc))
         except OSError as exc:                    # a read-only or full output folder: one line, as argparse's
             where = f" {exc.filename}" if getattr(exc, "filename", None) else ""
             rep.exit(1, f"{rep.prog}: error: cannot write{where}: {exc.strerror or exc}; choose a writable "

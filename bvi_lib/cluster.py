@@ -113,8 +113,8 @@ def connect_timeout() -> float:
         t = float(raw)
     except ValueError:
         raise ValueError(f"{TIMEOUT_ENV} must be a number of seconds > 0, got {raw!r}") from None
-    if not t > 0:
-        raise ValueError(f"{TIMEOUT_ENV} must be a number of seconds > 0, got {raw!r}")
+    if not 0 < t < float("inf"):
+        raise ValueError(f"{TIMEOUT_ENV} must be a finite number of seconds > 0, got {raw!r}")
     return t
 
 

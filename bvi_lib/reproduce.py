@@ -64,6 +64,7 @@ import papermill as pm
 from nbclient.exceptions import CellTimeoutError, DeadKernelError
 
 from . import cluster
+from .checks import check_bool, check_int, check_path, check_text
 from .lock import LockTimeout, folder_lock
 from .panels import PANELS_ENV
 from .report import REPORT_ENV, write_report
@@ -275,8 +276,23 @@ def reproduce(notebook_dir=None, out_dir=None, only=None, parameters=None, timeo
         output folder"); default ``BVI_LOCK_TIMEOUT`` or 3600, 0: fail at once.  Exit code 3 when
         it is still held then.
     """
-    if not isinstance(n_jobs, int) or isinstance(n_jobs, bool) or n_jobs < 1:
-        raise ValueError(f"n_jobs (-j) must be an int >= 1, got {n_jobs!r}")
+    n_jobs = check_int("n_jobs (-j)", n_jobs, 1)
+    in_place = check_bool("in_place", in_place)
+    if parameters is not None and not isinstance(parameters, dict):
+        raise TypeError(f"parameters must be a dict {{name: value}} of papermill parameters, got "
+                        f"{type(parameters).__name__}")
+    if notebook_dir is not None:
+        notebook_dir = check_path("notebook_dir", notebook_dir, must_exist=True)
+    if out_dir is not None:
+        out_dir = check_path("out_dir (--output)", out_dir)
+    if only is not None:
+        only = _check_only(only, Path(notebook_dir or ROOT / "notebooks"))
+    for what, value, parse in (("timeout (--cell-timeout)", timeout, cell_timeout),
+                               ("wait_for_lock (--lock-timeout)", wait_for_lock, lock_timeout)):
+        try:
+            parse(value)
+        except ValueError as exc:
+            raise ValueError(f"{what}: {exc}") from None
 
     timeout = cell_timeout(timeout)
     wait = lock_timeout(wait_for_lock)
@@ -288,6 +304,19 @@ def reproduce(notebook_dir=None, out_dir=None, only=None, parameters=None, timeo
     except LockTimeout as exc:
         print(f"reproduce: {exc} (--output DIR), or raise --lock-timeout / {LOCK_TIMEOUT_ENV}.", file=sys.stderr)
         return 3
+
+
+def _check_only(only, nb_dir: Path) -> list:
+    """`only` as a list of non-empty strings, each matching at least one notebook of `nb_dir`."""
+    if isinstance(only, (str, bytes)) or not isinstance(only, (list, tuple)):
+        raise TypeError(f"only must be a list of notebook name parts, e.g. ['00-getting'], got {type(only).__name__} "
+                        f"{only!r:.60}")
+    names = sorted(p.name for p in nb_dir.glob("*.ipynb"))
+    for i, part in enumerate(only):
+        check_text(f"only[{i}]", part)
+        if not any(part in n for n in names):
+            raise ValueError(f"only[{i}] = {part!r} matches no notebook in {nb_dir}; notebooks: {', '.join(names)}")
+    return list(only)
 
 
 def _run_locked(nb_dir: Path, out: Path, out_dir, only, parameters, timeout, in_place, n_jobs) -> int:
