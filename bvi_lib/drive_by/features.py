@@ -38,7 +38,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..checks import check_real
+from ..checks import check_array, check_int, check_real
 
 
 def as_record(name: str, a, min_size: int = 16) -> np.ndarray:
@@ -63,12 +63,16 @@ def as_record(name: str, a, min_size: int = 16) -> np.ndarray:
 
 def n_cosines(n: int, dt: float, f_max: float) -> int:
     """Cosines of an `n`-sample record at or below `f_max` Hz (``k / (2 n dt) <= f_max``), at least 2."""
+    n = check_int("n (samples)", n, 2)
+    dt = check_real("dt [s]", dt, 0.0, lo_open=True)
     f_max = check_real("f_max [Hz]", f_max, 0.0, 0.5 / dt, lo_open=True)
     return max(2, int(np.floor(2 * n * dt * f_max + 1e-9)) + 1)
 
 
 def cosine_basis(n: int, K: int) -> np.ndarray:
     """The projection of the profile features, shape (K, n) (module docstring)."""
+    n = check_int("n (samples)", n, 1)
+    K = check_int("K (cosines)", K, 1, n)
     i = np.arange(n)
     k = np.arange(K)[:, None]
     B = np.cos(np.pi * k * (i[None, :] + 0.5) / n) * (2.0 / n)
@@ -79,6 +83,7 @@ def cosine_basis(n: int, K: int) -> np.ndarray:
 def profile_features(record, K: int) -> np.ndarray:
     """The first `K` cosine amplitudes of a bridge record (m/s^2), shape (K,)."""
     a = as_record("bridge record", record)
+    K = check_int("K (cosines)", K)
     if not 2 <= K <= a.size // 2:
         raise ValueError(f"K (cosines) must be between 2 and half the record ({a.size // 2}), got {K}")
     return cosine_basis(a.size, K) @ a
@@ -86,6 +91,7 @@ def profile_features(record, K: int) -> np.ndarray:
 
 def profile_noise_covariance(n: int, K: int, sigma: float) -> np.ndarray:
     """Covariance (K, K) that white noise of std `sigma` adds to :func:`profile_features`."""
+    sigma = check_real("sigma [m/s^2]", sigma, 0.0)
     B = cosine_basis(n, K)
     return sigma**2 * (B @ B.T)
 
@@ -103,12 +109,16 @@ def approach_lines(record, dt: float):
         ``sum w^2``: white noise of std sigma adds ``sigma^2 sum w^2`` to every ``E|X|^2``.
     """
     a = as_record("approach record", record)
+    dt = check_real("dt [s]", dt, 0.0, lo_open=True)
     w = np.hanning(a.size)
     return np.fft.rfftfreq(a.size, dt), np.fft.rfft((a - a.mean()) * w), float(np.sum(w**2))
 
 
 def band_edges(f_lo: float, f_hi: float, n_bands: int) -> np.ndarray:
     """``n_bands + 1`` equal band edges (Hz)."""
+    f_lo = check_real("f_lo [Hz]", f_lo, 0.0)
+    f_hi = check_real("f_hi [Hz]", f_hi, f_lo, lo_open=True)
+    n_bands = check_int("n_bands", n_bands, 1)
     return np.linspace(f_lo, f_hi, n_bands + 1)
 
 
@@ -117,7 +127,10 @@ def band_log_power(f, power, edges) -> np.ndarray:
 
     Raises ValueError if a band holds no line (the record is too short for the bands).
     """
-    f = np.asarray(f)
+    f = check_array("f [Hz]", f)
+    power = np.asarray(power)
+    if power.shape[-1:] != f.shape:
+        raise ValueError(f"power must have one value per line of f ({f.size}) on its last axis, got shape {power.shape}")
     which = np.searchsorted(edges, f, side="right") - 1
     out = []
     for b in range(len(edges) - 1):

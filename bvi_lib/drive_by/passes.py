@@ -47,12 +47,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..bridge import Bridge, Prestress
-from ..checks import check_choice, check_instance, check_int, check_real
+from ..checks import check_choice, check_instance, check_int, check_ints, check_real
 from ..modal import modal_analysis
 from ..precompute import Precomputation
 from ..road import ISO_CLASSES, RoadProfile
 from ..simulate import simulate
 from ..vehicles import QuarterCar
+from .features import as_record
 
 
 @dataclass(frozen=True)
@@ -69,6 +70,10 @@ class PassRecord:
 
     approach: np.ndarray
     bridge: np.ndarray
+
+    def __post_init__(self):
+        object.__setattr__(self, "approach", as_record("approach", self.approach, min_size=2))
+        object.__setattr__(self, "bridge", as_record("bridge", self.bridge, min_size=2))
 
 
 @dataclass(frozen=True)
@@ -129,6 +134,7 @@ class PassSetup:
 
     def n_bridge(self, length: float) -> int:
         """Samples on a bridge of `length` m, ``L / (v dt) + 1``."""
+        length = check_real("length [m]", length, 0.0, lo_open=True)
         return int(round(length / (self.speed * self.dt))) + 1
 
     def key(self) -> dict:
@@ -157,8 +163,10 @@ class PassSetup:
             Whether the car rides the bridge's static profile (camber, sag,
             settlement); "none" gives the road-only response.
         """
+        check_instance("bridge", bridge, Bridge)
         check_instance("vehicle", vehicle, QuarterCar, "(drive-by passes are written for a quarter car)")
-        ss = seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(seed)
+        check_choice("initial", initial, ("exact", "none"))
+        ss = seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(seed_entropy(seed))
         road_seed, noise_seed = ss.spawn(2)
         tables = tables or Precomputation(modal_analysis(bridge, self.n_modes))
         with warnings.catch_warnings():
@@ -182,6 +190,13 @@ class PassSetup:
             e = np.random.default_rng(noise_seed).normal(0.0, self.noise_std, na + nb)
             approach, on = approach + e[:na], on + e[na:]
         return PassRecord(approach, on)
+
+
+def seed_entropy(seed):
+    """`seed` if ``numpy.random.SeedSequence(seed)`` may take it: an int >= 0 or a sequence of them (no bool)."""
+    if isinstance(seed, (list, tuple, np.ndarray)):
+        return check_ints("seed", seed, 0)
+    return check_int("seed", seed, 0)
 
 
 def basis_bridges(reference: Bridge, supports) -> dict:
@@ -222,6 +237,8 @@ def basis_responses(reference: Bridge, vehicle: QuarterCar, setup: PassSetup, su
         weight response removed); ``("settlement", k)``: ``a_k`` per metre of
         settlement.  Each ndarray, shape (n_bridge,).
     """
+    check_instance("vehicle", vehicle, QuarterCar, "(drive-by passes are written for a quarter car)")
+    check_instance("setup", setup, PassSetup)
     bridges = basis_bridges(reference, supports)
     tables = tables or {}
     out = {}

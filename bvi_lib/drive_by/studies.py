@@ -21,20 +21,23 @@ import hashlib
 from dataclasses import dataclass
 from pathlib import Path
 
+import warnings
+
 import numpy as np
 import pandas as pd
 
-import warnings
-
 from ..bridge import G, Bridge
 from ..cache import cached
+from ..checks import (check_array, check_choice, check_instance, check_int, check_ints, check_path, check_real,
+                      check_reals)
+from ..identify import SyntheticLikelihood
 from ..contact import contact_acceleration
 from ..identify import PassModel, posterior, synthetic_likelihood
 from ..metrics import amplitude_spectrum
 from ..modal import modal_analysis
 from ..precompute import Precomputation
 from ..reference import yang_contact_point
-from ..road import RoadProfile, ShiftedProfile
+from ..road import ISO_CLASSES, RoadProfile, ShiftedProfile
 from ..simulate import simulate
 from ..sweep import sweep
 from ..thesis.params import EI_G_CH4, P_CH4, chapter4_bridge, table_4_2_quarter_car
@@ -50,14 +53,15 @@ LEVELS = np.arange(0.0, 140.0 + 1e-9, 1.0)
 
 def bridge_map(hypothesis: str):
     """``level -> Bridge`` of the chapter-4 bridge under a hypothesis (:data:`HYPOTHESES`)."""
-    if hypothesis not in HYPOTHESES:
-        raise ValueError(f"hypothesis must be one of {HYPOTHESES}, got {hypothesis!r}")
+    check_choice("hypothesis", hypothesis, HYPOTHESES)
     effective = hypothesis == "effective"
     return lambda pct: chapter4_bridge(pct, effective=effective)
 
 
 def road_map(road_class: str = "A", length: float = 60.0):
     """``seed -> RoadProfile``: ISO 8608 class `road_class` over the bridge (``amplitude="iso"``)."""
+    check_choice("road_class", road_class.upper() if isinstance(road_class, str) else road_class, tuple(ISO_CLASSES))
+    length = check_real("length [m]", length, 0.0, lo_open=True)
     return lambda seed: RoadProfile(road_class, length, seed=seed, amplitude="iso")
 
 
@@ -65,10 +69,13 @@ def base_model(hypothesis: str = "effective", speed: float = 10.0, vehicle=None,
                noise_std: float = 0.0, dt: float = 1e-3, **kw) -> PassModel:
     """The notebook's base case: the issue's quarter car (1000 kg, 4e4 N/m, no damper) at 10 m/s
     on a class-A road over the chapter-4 bridge, dt = 1e-3 s, no noise."""
-    vehicle = vehicle or QuarterCar(mv=1000.0, kv=4.0e4, cv=0.0)
-    length = chapter4_bridge(100.0).length + float(kw.get("approach_length", 0.0))    # the road covers the approach
-    return PassModel(vehicle, float(speed), dt, bridge_map(hypothesis), road_map(road_class, length), float(noise_std),
-                     **kw)
+    vehicle = QuarterCar(mv=1000.0, kv=4.0e4, cv=0.0) if vehicle is None else \
+        check_instance("vehicle", vehicle, QuarterCar, "(drive-by identification is written for a quarter car)")
+    speed = check_real("speed [m/s]", speed, 0.0, lo_open=True)
+    noise_std = check_real("noise_std [m/s^2]", noise_std, 0.0)
+    approach = check_real("approach_length [m]", kw.get("approach_length", 0.0), 0.0)
+    length = chapter4_bridge(100.0).length + approach    # the road covers the approach
+    return PassModel(vehicle, speed, dt, bridge_map(hypothesis), road_map(road_class, length), noise_std, **kw)
 
 
 @dataclass(frozen=True)
@@ -95,24 +102,35 @@ class Calibration:
     quantiles: np.ndarray
     prob: float = 0.95
 
+    def column(self, n: int | None = None) -> int:
+        """Index into the n_passes axis of `n` passes (None: the last)."""
+        if n is None:
+            return -1
+        n = check_int("n (passes)", n, 1)
+        hit = np.flatnonzero(self.n_passes == n)
+        if hit.size == 0:
+            raise ValueError(f"n (passes) = {n} was not calibrated; calibrated: {[int(k) for k in self.n_passes]}")
+        return int(hit[0])
+
     def coverage(self, n: int | None = None) -> float:
         """Fraction of truths inside their interval (for `n` passes; default the last)."""
-        j = -1 if n is None else int(np.flatnonzero(self.n_passes == n)[0])
+        j = self.column(n)
         return float(np.mean((self.lows[:, j] <= self.truths) & (self.truths <= self.highs[:, j])))
 
     def width(self, n: int | None = None) -> np.ndarray:
         """Interval widths (%) for `n` passes (default the last)."""
-        j = -1 if n is None else int(np.flatnonzero(self.n_passes == n)[0])
+        j = self.column(n)
         return self.highs[:, j] - self.lows[:, j]
 
     def bias(self, n: int | None = None) -> float:
         """Mean of posterior mean minus truth (%), for `n` passes (default the last)."""
-        j = -1 if n is None else int(np.flatnonzero(self.n_passes == n)[0])
+        j = self.column(n)
         return float(np.mean(self.means[:, j] - self.truths))
 
     def rank_histogram(self, bins: int = 10, n: int | None = None) -> np.ndarray:
         """Counts of the truths' posterior quantiles in `bins` equal bins of [0, 1]."""
-        j = -1 if n is None else int(np.flatnonzero(self.n_passes == n)[0])
+        bins = check_int("bins", bins, 1)
+        j = self.column(n)
         return np.histogram(self.quantiles[:, j], bins=bins, range=(0.0, 1.0))[0]
 
     def to_arrays(self) -> dict:
@@ -137,7 +155,15 @@ def calibrate(data_model: PassModel, likelihood, n_truths: int = 200, n_passes=(
     n_passes : sequence of int
         Posterior from the first n passes of each truth, for each n.
     """
-    n_passes = sorted(int(n) for n in n_passes)
+    check_instance("data_model", data_model, PassModel)
+    check_instance("likelihood", likelihood, SyntheticLikelihood, "(from identify.synthetic_likelihood)")
+    n_truths = check_int("n_truths", n_truths, 1)
+    n_passes = sorted(check_ints("n_passes", n_passes, 1))
+    levels = check_array("levels", levels)
+    prob = check_real("prob", prob, 0.0, 1.0, lo_open=True, hi_open=True)
+    seed = check_int("seed", seed, 0)
+    if store is not None:
+        store = check_path("store", store)
     lo_prior, hi_prior = float(levels[0]), float(levels[-1])
 
     def one(j, seed_sequence):
@@ -151,7 +177,7 @@ def calibrate(data_model: PassModel, likelihood, n_truths: int = 200, n_passes=(
             out.append((post.mean, *post.interval(prob), float(post.cdf(truth))))
         return truth, np.array(out)
 
-    rows = sweep(one, {"j": range(int(n_truths))}, seed=seed, desc="calibration", progress=progress, store=store,
+    rows = sweep(one, {"j": range(n_truths)}, seed=seed, desc="calibration", progress=progress, store=store,
                  key={"data": data_model.key([0.0, 50.0, 100.0, 140.0]), "likelihood": likelihood.settings,
                       "table": likelihood.samples, "n_passes": n_passes, "levels": np.asarray(levels, dtype=float),
                       "prob": prob})
@@ -163,6 +189,13 @@ def calibrate(data_model: PassModel, likelihood, n_truths: int = 200, n_passes=(
 def cached_calibration(cache_dir, data_hypothesis: str, likelihood_hypothesis: str, n_truths: int = 200,
                        n_passes=(10,), n_sims: int = 100, seed: int = 0, **model_kw) -> Calibration:
     """:func:`calibrate` of the base model (:func:`base_model`), stored in `cache_dir`."""
+    cache_dir = check_path("cache_dir", cache_dir)
+    check_choice("data_hypothesis", data_hypothesis, HYPOTHESES)
+    check_choice("likelihood_hypothesis", likelihood_hypothesis, HYPOTHESES)
+    n_truths = check_int("n_truths", n_truths, 1)
+    n_passes = check_ints("n_passes", n_passes, 1)
+    n_sims = check_int("n_sims", n_sims, 8)
+    seed = check_int("seed", seed, 0)
     data = base_model(data_hypothesis, **model_kw)
     lik_model = base_model(likelihood_hypothesis, **model_kw)
     lik = synthetic_likelihood(lik_model, n_sims=n_sims, seed=seed + 1, cache_dir=cache_dir)
@@ -208,7 +241,23 @@ def budget(cache_dir=None, hypotheses=HYPOTHESES, factors=None, n_truths: int = 
         ``+- [%]`` (half the median width), ``coverage`` (over the truths:
         with 24 truths its standard error is about 4.5 points).
     """
+    if isinstance(hypotheses, (str, bytes)) or not hasattr(hypotheses, "__iter__"):
+        raise TypeError(f"hypotheses must be a sequence of {HYPOTHESES}, got {type(hypotheses).__name__}")
+    for i, h in enumerate(hypotheses):
+        check_choice(f"hypotheses[{i}]", h, HYPOTHESES)
+    if factors is not None and not isinstance(factors, dict):
+        raise TypeError(f"factors must be a dict {{factor: values}} (keys of BUDGET_FACTORS), got {type(factors).__name__}")
     factors = dict(BUDGET_FACTORS if factors is None else factors)
+    for f in factors:
+        if f not in BUDGET_FACTORS:
+            raise ValueError(f"factors: unknown budget factor {f!r}; known: {list(BUDGET_FACTORS)}")
+    if cache_dir is not None:
+        cache_dir = check_path("cache_dir", cache_dir)
+    n_truths = check_int("n_truths", n_truths, 1)
+    n_sims = check_int("n_sims", n_sims, 8)
+    table_step = check_real("table_step [%]", table_step, 0.0, 35.0, lo_open=True)
+    seed = check_int("seed", seed, 0)
+    prob = check_real("prob", prob, 0.0, 1.0, lo_open=True, hi_open=True)
     table = np.arange(0.0, 140.0 + 1e-9, table_step)
     rows = []
     for h in hypotheses:
@@ -243,6 +292,7 @@ def frequency_table(levels=(0, 50, 100, 140)) -> pd.DataFrame:
     pandas.DataFrame
         Index: level (%); columns ``P/P_cr``, then ``f1 [Hz]``, ``f2 [Hz]`` per hypothesis.
     """
+    levels = check_reals("levels", levels, 0.0, 200.0)
     span = chapter4_bridge(100.0).spans[0]
     rows = []
     for lv in levels:
@@ -256,6 +306,7 @@ def frequency_table(levels=(0, 50, 100, 140)) -> pd.DataFrame:
 
 def line_frequencies(model: PassModel) -> np.ndarray:
     """Frequencies (Hz) of the spectral lines the features of `model` use (one per line, default bands)."""
+    check_instance("model", model, PassModel)
     n = int(round(model.bridge_of(100.0).length / model.speed / model.dt)) + 1
     f = np.fft.rfftfreq(n, model.dt)
     lo, hi = model.band
@@ -265,6 +316,9 @@ def line_frequencies(model: PassModel) -> np.ndarray:
 def information(likelihood, model: PassModel, level: float = 70.0) -> tuple:
     """Per spectral line: ``|d mu / d level| / sigma`` at `level` (1/%), the one-line, one-pass
     signal-to-scatter ratio; returns ``(f, s)``, each (n_lines,)."""
+    check_instance("likelihood", likelihood, SyntheticLikelihood, "(from identify.synthetic_likelihood)")
+    check_instance("model", model, PassModel)
+    level = check_real("level [%]", level, 1.0)
     if model.n_bands is not None:
         raise ValueError("information() pairs features with spectral lines: use the default bands (n_bands=None)")
     h = 1.0
@@ -277,8 +331,14 @@ def information(likelihood, model: PassModel, level: float = 70.0) -> tuple:
 
 def information_share(f, s, below: float) -> float:
     """Share of the (diagonal) information ``sum s^2`` held by the lines below `below` Hz."""
-    f, s = np.asarray(f), np.asarray(s)
-    return float(np.sum(s[f < below] ** 2) / np.sum(s**2))
+    f, s = check_array("f [Hz]", f), check_array("s", s)
+    below = check_real("below [Hz]", below)
+    if f.shape != s.shape:
+        raise ValueError(f"f and s must have the same shape, got {f.shape} and {s.shape}")
+    total = np.sum(s**2)
+    if not total > 0:
+        raise ValueError("s must hold some information (all of s is zero)")
+    return float(np.sum(s[f < below] ** 2) / total)
 
 
 def yang_demo(span: float = 25.0, EI: float = 5.0e9, m: float = 2000.0, speed: float = 10.0, dt: float = 1e-4):
@@ -293,6 +353,8 @@ def yang_demo(span: float = 25.0, EI: float = 5.0e9, m: float = 2000.0, speed: f
         :func:`bvi_lib.contact.contact_acceleration`), ``A_closed``, ``lines``
         ({"v/L", "f_b - v/2L", "f_b + v/2L"}: Hz) and ``max_error`` (relative).
     """
+    speed = check_real("speed [m/s]", speed, 0.0, lo_open=True)
+    dt = check_real("dt [s]", dt, 0.0, lo_open=True)
     car = QuarterCar(mv=50.0, kv=50.0 * (2 * np.pi * 1.6) ** 2, cv=0.0)
     bridge = Bridge(spans=[span], EI=EI, m=m, zeta=0.0)
     with warnings.catch_warnings():
@@ -320,11 +382,15 @@ def approach_demo(approach: float = 60.0, seeds=range(40), speed: float = 10.0, 
         ``t`` (s, on the bridge), ``a_rest`` and ``a_steady`` (m/s^2, seed 0's records),
         ``v_entry_rest`` and ``v_entry_steady`` (body velocities at the entry over the seeds, m/s).
     """
+    approach = check_real("approach [m]", approach, 0.0)
+    seeds = check_ints("seeds", seeds, 0)
+    speed = check_real("speed [m/s]", speed, 0.0, lo_open=True)
+    zeta = check_real("zeta (the car's damping ratio)", zeta, 0.0, 1.0, hi_open=True)
+    dt = check_real("dt [s]", dt, 0.0, lo_open=True)
     car = QuarterCar(mv=1000.0, kv=4.0e4, cv=2 * zeta * np.sqrt(4.0e4 * 1000.0))
     bridge = chapter4_bridge(100.0)
     tables = Precomputation(modal_analysis(bridge, 6))
     out = {"v_entry_rest": [], "v_entry_steady": []}
-    seeds = list(seeds)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)
         for s in seeds:
