@@ -239,3 +239,17 @@ def check_keywords(name: str, func, names) -> None:
         sig.bind(**dict.fromkeys(names))
     except TypeError as exc:
         raise TypeError(f"{name}{sig} cannot be called with the keywords {list(names)}: {exc}") from None
+
+
+def check_mapping(name: str, value, keys=(), min_size: int = 1):
+    """`value` if it is a mapping (dict) holding `keys` and at least `min_size` entries."""
+    from collections.abc import Mapping
+
+    if not isinstance(value, Mapping):
+        raise TypeError(f"{name} must be a dict, got {_kind(value)}")
+    missing = [k for k in keys if k not in value]
+    if missing:
+        raise ValueError(f"{name} lacks the entries {missing} (it has {list(value)[:10]})")
+    if len(value) < min_size:
+        raise ValueError(f"{name} must hold at least {min_size} entr{'y' if min_size == 1 else 'ies'}, got none")
+    return value

@@ -8,6 +8,9 @@ from __future__ import annotations
 
 import matplotlib.pyplot as plt
 import numpy as np
+import pandas as pd
+
+from ..checks import check_array, check_instance, check_int, check_mapping, check_real
 
 HYP_STYLE = {"effective": {"color": "C0", "label": "effective rigidity (thesis, Eq. 4.17)"},
              "geometric": {"color": "C3", "label": "gross rigidity + geometric stiffness"}}
@@ -17,6 +20,8 @@ def fig_yang(t, simulated, closed, f, A_sim, A_closed, lines):
     """Contact-point deflection of a light car against Yang, Lin & Yau (2004), and its spectrum.
 
     `lines`: {label: frequency Hz} marked on the spectrum."""
+    t = check_array("t [s]", t)
+    check_mapping("lines", lines)
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 3.6))
     a1.plot(t, 1e6 * simulated, "k-", lw=2.2, label="bvi_lib (Newmark, 1 mode)")
     a1.plot(t, 1e6 * closed, "C1--", lw=1.4, label="closed form (YLY 2004)")
@@ -36,6 +41,7 @@ def fig_yang(t, simulated, closed, f, A_sim, A_closed, lines):
 
 def fig_approach(demo):
     """Body acceleration of a damped car entering from rest vs from an approach, and the entry velocities."""
+    check_mapping("demo", demo, ("t", "a_rest", "a_steady", "v_entry_rest", "v_entry_steady"))
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 3.4), gridspec_kw={"width_ratios": [2, 1]})
     n = min(demo["t"].size, demo["a_steady"].size)
     a1.plot(demo["t"][:n], demo["a_rest"][:n], color="0.5", lw=1.0, label="enters at rest (thesis)")
@@ -55,6 +61,7 @@ def fig_information(info):
     """Information per spectral line: |d mu / d level| / sigma (1/%), per hypothesis and camber setting.
 
     `info`: {(hypothesis, "with camber" | "no camber"): (f, s)}."""
+    check_mapping("info", info)
     fig, ax = plt.subplots(figsize=(9.5, 3.6))
     for (h, cam), (f, s) in info.items():
         ax.semilogy(f, s, color=HYP_STYLE[h]["color"], ls="-" if cam == "with camber" else ":",
@@ -68,6 +75,8 @@ def fig_information(info):
 
 def fig_posteriors(posts, truth):
     """Posteriors for several numbers of passes under each hypothesis; `posts`: {hypothesis: {n: Posterior}}."""
+    check_real("truth [%]", truth)
+    check_mapping("posts", posts)
     fig, axes = plt.subplots(1, len(posts), figsize=(11, 3.6), sharey=True)
     for ax, (h, by_n) in zip(np.atleast_1d(axes), posts.items()):
         for i, (n, p) in enumerate(sorted(by_n.items())):
@@ -84,6 +93,8 @@ def fig_posteriors(posts, truth):
 
 def fig_calibration(cals, bins: int = 10):
     """Rank histograms (posterior quantile of the truth) and coverage against passes; `cals`: {hypothesis: Calibration}."""
+    check_int("bins", bins, 1)
+    check_mapping("cals", cals)
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 3.6))
     width = 1.0 / bins
     for i, (h, cal) in enumerate(cals.items()):
@@ -107,6 +118,7 @@ def fig_calibration(cals, bins: int = 10):
 
 def fig_budget(frame):
     """Median 95 % interval width per factor (one panel per factor), both hypotheses."""
+    check_instance("frame", frame, pd.DataFrame, "(from budget)")
     factors = list(dict.fromkeys(frame.index.get_level_values("factor")))
     fig, axes = plt.subplots(1, len(factors), figsize=(3.0 * len(factors), 3.4), sharey=True)
     for ax, fac in zip(np.atleast_1d(axes), factors):
@@ -124,6 +136,7 @@ def fig_budget(frame):
 
 def fig_model_error(cals):
     """Posterior mean and 95 % interval against the truth; `cals`: {(data, estimator): Calibration}."""
+    check_mapping("cals", cals)
     fig, axes = plt.subplots(1, len(cals), figsize=(3.2 * len(cals), 3.4), sharey=True)
     for ax, ((data, est), cal) in zip(np.atleast_1d(axes), cals.items()):
         o = np.argsort(cal.truths)

@@ -16,6 +16,7 @@ import numpy as np
 
 from .studies import HYPOTHESES, LEVELS, base_model
 from .figures import HYP_STYLE
+from ..checks import check_int, check_path
 from ..identify import posterior, synthetic_likelihood
 from ..panels import Control, Panel, View, steady_ylim
 
@@ -26,6 +27,8 @@ PASSES = (1, 3, 10, 30)
 
 def warm(cache_dir, n_sims: int = 100) -> int:
     """Build (or load) the likelihood tables of every speed and class the panel offers; returns their number."""
+    cache_dir = check_path("cache_dir", cache_dir)
+    n_sims = check_int("n_sims", n_sims, 8)
     n = 0
     for h in HYPOTHESES:
         for v in SPEEDS:
@@ -71,6 +74,9 @@ class _PosteriorView(View):
 
 def identification_panel(cache_dir=None, n_sims: int = 100) -> Panel:
     """The panel (module docstring)."""
+    if cache_dir is not None:
+        cache_dir = check_path("cache_dir", cache_dir)
+    n_sims = check_int("n_sims", n_sims, 8)
     def compute(level, passes, speed, road_class):
         out = {}
         n = int(passes)

@@ -67,7 +67,7 @@ import numpy as np
 from scipy import special, stats
 
 from ..bridge import Bridge, Prestress
-from ..checks import check_instance, check_int, check_real
+from ..checks import check_instance, check_int, check_ints, check_real
 from ..identify import Posterior
 from ..statics import initial_deflection
 from .features import as_record, approach_lines, band_log_power, noise_std, profile_features, profile_noise_covariance
@@ -134,6 +134,8 @@ class SettlementPrior:
     def __post_init__(self):
         check_real("p_none", self.p_none, 0.0, 1.0)
         check_real("max [m]", self.max, 0.0, 1.0, lo_open=True)
+        if self.supports is not None:
+            object.__setattr__(self, "supports", tuple(check_ints("supports", self.supports, 0)))
 
 
 @dataclass(frozen=True)
@@ -613,6 +615,7 @@ def drive_by_posterior(passes, tables: ProfileTables, bridge_of, reference: Brid
 
 def noise_std_of(p: PassRecord) -> float:
     """Sensor-noise estimate (m/s^2) of one pass: :func:`~bvi_lib.drive_by.features.noise_std` of both parts."""
+    check_instance("p", p, PassRecord)
     return noise_std(np.concatenate([np.asarray(p.approach, float), np.asarray(p.bridge, float)]))
 
 

@@ -6,7 +6,9 @@ from __future__ import annotations
 
 import matplotlib.pyplot as plt
 import numpy as np
+import pandas as pd
 
+from ..checks import check_instance, check_int, check_mapping, check_real
 from .features import cosine_basis
 
 
@@ -15,6 +17,9 @@ def fig_pass(recs_by_level: dict, setup, length: float, K: int):
     bridge record's profile features as a curve (the cosines kept, in colour).
 
     `recs_by_level`: {label: PassRecord}."""
+    check_int("K (cosines)", K, 1)
+    check_real("length [m]", length, 0.0, lo_open=True)
+    check_mapping("recs_by_level", recs_by_level)
     fig, ax = plt.subplots(figsize=(11, 3.8))
     for i, (label, rec) in enumerate(recs_by_level.items()):
         na, nb = rec.approach.size, rec.bridge.size
@@ -45,6 +50,7 @@ def _lowpass(a, K: int) -> np.ndarray:
 
 def fig_unimodal(uni: dict):
     """Camber-level posteriors (10 passes) of truths across the prior, each with its truth."""
+    check_mapping("uni", uni)
     fig, ax = plt.subplots(figsize=(11, 3.6))
     for i, (lv, (post, kappa, modes)) in enumerate(uni.items()):
         c = f"C{i % 10}"
@@ -59,6 +65,9 @@ def fig_unimodal(uni: dict):
 
 def fig_example(post, kappa_true: float, level_true: float, ridge: dict):
     """The worked example: camber level, prestress level under the priors, and the P-e ridge."""
+    check_real("kappa_true [%]", kappa_true)
+    check_real("level_true [%]", level_true)
+    check_mapping("ridge", ridge, ("levels", "eccentricity", "kappa"))
     fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(13, 3.8))
     a1.plot(post.camber.levels, post.camber.density, "k-", lw=1.8)
     a1.axvline(kappa_true, color="C3", ls="--", label=f"truth {kappa_true:.1f} %")
@@ -89,6 +98,7 @@ def fig_example(post, kappa_true: float, level_true: float, ridge: dict):
 
 def fig_robustness(table):
     """Bias with the interval half-width, and coverage / flag rate, per robustness row."""
+    check_instance("table", table, pd.DataFrame, "(Robustness.table())")
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(12, 0.45 * len(table) + 1.6), sharey=True)
     y = np.arange(len(table))[::-1]
     a1.errorbar(table["bias [points]"], y, xerr=table["half-width [points]"], fmt="ko", capsize=3,
@@ -110,6 +120,7 @@ def fig_robustness(table):
 
 def fig_detectability(table):
     """Fraction of truths whose centre-support settlement is found (P >= 0.95), per class and speed."""
+    check_instance("table", table, pd.DataFrame, "(from detectability)")
     fig, ax = plt.subplots(figsize=(8, 3.6))
     for i, ((cls, v), sub) in enumerate(table.groupby(level=[0, 1])):
         s = sub.reset_index()
@@ -124,6 +135,7 @@ def fig_detectability(table):
 
 def fig_hypotheses(frame):
     """Posterior probability of the true hypothesis against the number of passes."""
+    check_instance("frame", frame, pd.DataFrame, "(from hypothesis_separation)")
     fig, ax = plt.subplots(figsize=(8, 3.6))
     for i, ((h, lv), sub) in enumerate(frame.groupby(level=[0, 1])):
         s = sub.reset_index()

@@ -18,15 +18,17 @@ import numpy as np
 import pandas as pd
 
 from ..bridge import Bridge, Prestress
+from ..checks import check_choice, check_instance, check_int, check_ints, check_path, check_real, check_reals
 from ..modal import modal_analysis
+from ..road import ISO_CLASSES
 from ..precompute import Precomputation
 from ..sweep import sweep
 from ..thesis.params import EI_G_CH4, M_CH4, MO_CH4, chapter4_bridge
 from ..vehicles import QuarterCar
-from .passes import PassSetup
+from .passes import PassSetup, seed_entropy
 from .posterior import camber_level, drive_by_posterior, hypothesis_probabilities, profile_coefficients
 from .robustness import BASE_CAR
-from .tables import VehiclePrior, profile_tables
+from .tables import ProfileTables, VehiclePrior, profile_tables
 
 #: Unit of the camber level: the thesis's design bridge (effective rigidity, 100 %).
 REFERENCE = chapter4_bridge(100.0)
@@ -36,6 +38,7 @@ def internal_tendon_bridge(pct: float) -> Bridge:
     """The chapter-4 bridge when the prestress force leaves the frequencies unchanged (a bonded
     tendon: no net compression of the beam-column, Dall'Asta & Dezi 1996): gross rigidity, no axial
     force, the end moment ``Mo`` of the level only."""
+    pct = check_real("pct [% of practical prestress]", pct, 0.0, 200.0)
     return Bridge(spans=[30.0, 30.0], EI=EI_G_CH4, m=M_CH4, zeta=0.02, gravity=True,
                   prestress=Prestress(P=0.0, Mo=MO_CH4 * float(pct) / 100.0))
 
@@ -63,9 +66,12 @@ def base_tables(cache_dir=None, vehicle=None, setup=None, n_road: int = 16, seed
 def make_passes(bridge: Bridge, n: int, seed, setup: PassSetup | None = None, car: QuarterCar = BASE_CAR) -> list:
     """`n` passes of `car` over `bridge` on fresh roads, roads and noise from the children of `seed`
     (a ``SeedSequence``, or the entropy of one)."""
-    setup = setup or base_setup()
+    check_instance("bridge", bridge, Bridge)
+    n = check_int("n (passes)", n, 1)
+    root = seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(seed_entropy(seed))
+    setup = base_setup() if setup is None else check_instance("setup", setup, PassSetup)
+    check_instance("car", car, QuarterCar)
     pre = Precomputation(modal_analysis(bridge, setup.n_modes))
-    root = seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(seed)
     return [setup.simulate_pass(bridge, car, s, tables=pre) for s in root.spawn(int(n))]
 
 
@@ -85,6 +91,10 @@ def unimodality(tables, truths=(0.0, 20.0, 40.0, 53.0, 60.0, 80.0, 100.0, 120.0,
         ``{truth: (camber Posterior, true camber level, number of modes)}``; a mode is a local maximum
         above 5 % of the peak, modes closer than 5 points counted once.
     """
+    truths = check_reals("truths", truths, 0.0, 200.0)
+    n_passes = check_int("n_passes", n_passes, 1)
+    check_int("seed", seed, 0)
+    check_instance("tables", tables, ProfileTables, "(from base_tables or profile_tables)")
     out = {}
     bridge_of = HYPOTHESIS_MAPS["effective"]
     for lv in truths:
@@ -107,6 +117,11 @@ def fit_cases(tables, undamped_tables, n_cases: int = 10, n_passes: int = 10, se
     fitted as the known undamped car (`undamped_tables`); data under the geometric hypothesis fitted
     with the effective one, and the same data with the estimator averaging over :data:`HYPOTHESIS_MAPS`.
     """
+    n_cases = check_int("n_cases", n_cases, 1)
+    n_passes = check_int("n_passes", n_passes, 1)
+    check_int("seed", seed, 0)
+    check_instance("tables", tables, ProfileTables, "(from base_tables or profile_tables)")
+    check_instance("undamped_tables", undamped_tables, ProfileTables, "(from base_tables or profile_tables)")
     eff, geo = HYPOTHESIS_MAPS["effective"], HYPOTHESIS_MAPS["geometric"]
     cases = {"as modelled": (eff, base_setup(), tables, eff),
              "road class B (estimator: A)": (eff, base_setup(road_class="B"), tables, eff),
@@ -145,6 +160,17 @@ def detectability(cache_dir=None, classes=("A", "B"), speeds=(10.0, 20.0), magni
         Index (class, speed [m/s], settlement [mm]); columns ``detected`` (fraction of truths with
         P(centre) >= 0.95), ``median P(centre)``, ``median P(none)``, ``mean estimate [mm]``.
     """
+    if isinstance(classes, (str, bytes)) or not hasattr(classes, "__iter__"):
+        raise TypeError(f"classes must be a sequence of ISO 8608 classes such as ('A', 'B'), got {classes!r:.40}")
+    for i, c in enumerate(classes):
+        check_choice(f"classes[{i}]", c, tuple(ISO_CLASSES))
+    check_reals("speeds [m/s]", speeds, 0.0, 100.0, lo_open=True)
+    check_reals("magnitudes_mm", magnitudes_mm, 0.0, 1000.0)
+    check_int("n_truths", n_truths, 1)
+    check_int("n_passes", n_passes, 1)
+    check_int("seed", seed, 0)
+    if cache_dir is not None:
+        check_path("cache_dir", cache_dir)
     bridge_of = HYPOTHESIS_MAPS["effective"]
     rows = []
     for cls in classes:
@@ -181,6 +207,8 @@ def _settlement_point(setup, tab, bridge_of, n_passes):
 
 def smallest_detected(table: pd.DataFrame, rate: float = 0.8) -> pd.Series:
     """Per (class, speed): the smallest settlement (mm) detected in at least `rate` of the truths (NaN if none)."""
+    check_real("rate", rate, 0.0, 1.0)
+    check_instance("table", table, pd.DataFrame, "(from detectability)")
     out = {}
     for (cls, v), sub in table.groupby(level=[0, 1]):
         s = sub.reset_index()
@@ -199,6 +227,16 @@ def hypothesis_separation(tables, truths=(("effective", 50.0), ("effective", 100
     pandas.DataFrame
         Index (true hypothesis, level, passes); one column per hypothesis (probability).
     """
+    if isinstance(truths, (str, bytes)) or not hasattr(truths, "__iter__"):
+        raise TypeError(f"truths must be a sequence of (hypothesis, level) pairs, got {truths!r:.40}")
+    for i, t in enumerate(truths):
+        if isinstance(t, (str, bytes)) or not hasattr(t, "__len__") or len(t) != 2:
+            raise TypeError(f"truths[{i}] must be a (hypothesis, level) pair, got {t!r:.40}")
+        check_choice(f"truths[{i}] hypothesis", t[0], tuple(HYPOTHESIS_MAPS))
+        check_real(f"truths[{i}] level [%]", t[1], 0.0, 200.0)
+    n_passes = check_ints("n_passes", n_passes, 1)
+    check_int("seed", seed, 0)
+    check_instance("tables", tables, ProfileTables, "(from base_tables or profile_tables)")
     rows = []
     for i, (h, lv) in enumerate(truths):
         recs = make_passes(HYPOTHESIS_MAPS[h](float(lv)), max(n_passes), [seed, i])

@@ -33,9 +33,10 @@ import pandas as pd
 
 from ..bridge import Prestress
 from ..cache import cached, key_string
-from ..checks import check_int
+from ..checks import check_bool, check_choice, check_instance, check_int, check_real, check_text
 from ..modal import modal_analysis
 from ..precompute import Precomputation
+from ..road import ISO_CLASSES
 from ..sweep import sweep
 from ..vehicles import QuarterCar
 from .passes import PassSetup
@@ -66,11 +67,25 @@ class Perturbation:
     settlement: tuple = ()
     signed: bool = True
 
+    def __post_init__(self):
+        check_text("name", self.name)
+        for f in ("mv", "kv", "speed", "modulus", "eccentricity", "self_weight"):
+            check_real(f"{f} (relative change)", getattr(self, f), -0.9, 0.9)
+        if self.cv is not None:
+            check_real("cv [N s/m]", self.cv, 0.0)
+        if self.road_class is not None:
+            check_choice("road_class", self.road_class, tuple(ISO_CLASSES))
+        check_real("noise [m/s^2]", self.noise, 0.0, 100.0)
+        check_bool("signed", self.signed)
+
     def car(self, base: QuarterCar, sign: int) -> QuarterCar:
+        check_instance("base", base, QuarterCar)
+        check_choice("sign", sign, (1, -1))
         return QuarterCar(mv=base.mv * (1 + sign * self.mv), kv=base.kv * (1 + sign * self.kv),
                           cv=base.cv if self.cv is None else self.cv)
 
     def bridge(self, bridge, sign: int):
+        check_choice("sign", sign, (1, -1))
         ps = bridge.prestress
         return dataclasses.replace(bridge, EI=bridge.EI * (1 + sign * self.modulus),
                                    m=bridge.m * (1 + sign * self.self_weight),
@@ -78,6 +93,8 @@ class Perturbation:
                                    settlement=dict(self.settlement))
 
     def setup(self, setup: PassSetup, sign: int) -> PassSetup:
+        check_instance("setup", setup, PassSetup)
+        check_choice("sign", sign, (1, -1))
         return dataclasses.replace(setup, speed=setup.speed * (1 + sign * self.speed),
                                    road_class=self.road_class or setup.road_class, noise_std=self.noise,
                                    approach_record=setup.approach_record * 1.05)   # the estimator takes the last part

@@ -109,6 +109,7 @@ class VehiclePrior:
 
     def covers(self, car: QuarterCar) -> bool:
         """Whether `car` lies inside the prior's ranges."""
+        check_instance("car", car, QuarterCar)
         return all(lo <= v <= hi for v, (lo, hi) in ((car.mv, self.mv), (car.kv, self.kv), (car.cv, self.cv)))
 
 
