@@ -17,8 +17,7 @@ load them (0.6 of the former 2.0 s import, by ``python3 -X importtime``).
 """
 from __future__ import annotations
 
-import os
-import tempfile
+import time
 from pathlib import Path
 
 import numpy as np
@@ -44,9 +43,10 @@ def notebook_style() -> None:
 def save(fig, name: str, figure_dir, close: bool = False) -> None:
     """Lay out `fig` tightly (unless it has a layout engine) and write it to ``figure_dir / name``.
 
-    The file is written to a temporary name in the same directory and then
-    renamed, so a figure is either the old one or the new one, never half
-    written.  Nothing is returned, so a notebook cell ending in ``save(...)``
+    The file is written through :func:`bvi_lib.cache.write_atomic` (a temporary
+    name in the same directory, then renamed), so a figure is either the old one
+    or the new one, never half written; temporaries left there by a killed run
+    (older than :data:`bvi_lib.cache.STALE_SECONDS`) are removed first.  Nothing is returned, so a notebook cell ending in ``save(...)``
     shows the figure and no value.
 
     Parameters
@@ -70,14 +70,18 @@ def save(fig, name: str, figure_dir, close: bool = False) -> None:
     out_dir.mkdir(parents=True, exist_ok=True)
     if fig.get_layout_engine() is None:            # a figure with its own layout (constrained) keeps it
         fig.tight_layout()
-    fd, tmp = tempfile.mkstemp(dir=out_dir, prefix=f".{name}.", suffix=suffix)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fig.savefig(fh, format=suffix[1:])
-        os.replace(tmp, out_dir / name)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    from .cache import STALE_SECONDS, clean_stale_temporaries, write_atomic
+
+    clean_stale_temporaries(out_dir)                # left by a killed run (``.<name>.*.tmp``)
+    now = time.time()
+    for old in out_dir.glob(f".{name}.*{suffix}"):   # the same, named as before write_atomic wrote figures
+        try:
+            if old.is_file() and now - old.stat().st_mtime > STALE_SECONDS:
+                old.unlink()
+        except OSError:
+            pass
+    write_atomic(out_dir / name, lambda fh: fig.savefig(fh, format=suffix[1:]), kept="the previous figure, if any, "
+                 "is unchanged")
     if close:
         import matplotlib.pyplot as plt
 

@@ -108,3 +108,24 @@ def test_save_keeps_a_constrained_layout_without_warning(tmp_path):
         plotting.save(fig, "c.png", tmp_path)
     assert fig.get_layout_engine() is not None and (tmp_path / "c.png").exists()
     plt.close(fig)
+
+
+def test_save_removes_the_temporaries_of_a_killed_run(tmp_path):
+    """Issue 21.4: a temporary figure left by a killed run (older than STALE_SECONDS, in either naming:
+    write_atomic's ``.a.png.*.tmp`` or the former ``.a.png.*.png``) is gone after the next save; a fresh
+    temporary (a writer at work) stays."""
+    import os
+    import time
+
+    from bvi_lib.cache import STALE_SECONDS
+
+    old_tmp, old_png, fresh = tmp_path / ".a.png.x1.tmp", tmp_path / ".a.png.x2.png", tmp_path / ".b.png.x3.tmp"
+    for f in (old_tmp, old_png, fresh):
+        f.write_bytes(b"partial")
+    past = time.time() - 2 * STALE_SECONDS
+    for f in (old_tmp, old_png):
+        os.utime(f, (past, past))
+    fig, ax = plt.subplots()
+    plotting.save(fig, "a.png", tmp_path)
+    plt.close(fig)
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".b.png.x3.tmp", "a.png"]
