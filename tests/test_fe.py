@@ -65,3 +65,11 @@ def test_buckling_load_unequal_spans_between_bounds():
     b = bvi.Bridge(spans=[10.0, 20.0], EI=1e9, m=1000.0)
     lo, hi = np.pi**2 * 1e9 / 20.0**2, np.pi**2 * 1e9 / (0.6992 * 20.0) ** 2
     assert lo < b.buckling_load < hi
+
+
+def test_hermite_default_is_the_shape_functions():
+    """Mutation testing (issue 21.6): without `derivative`, hermite gives the shape functions
+    themselves, which interpolate the nodal values: N1(0) = N3(1) = 1, N2 = N4 = 0 at both nodes, and
+    at mid-element (1/2, l/8, 1/2, -l/8) (the Hermite cubics at xi = 1/2)."""
+    N = fe.hermite(np.array([0.0, 0.5, 1.0]), 2.0)
+    assert np.allclose(N, [[1.0, 0.5, 0.0], [0.0, 0.25, 0.0], [0.0, 0.5, 1.0], [0.0, -0.25, 0.0]], atol=1e-15)

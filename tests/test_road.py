@@ -149,3 +149,30 @@ def test_function_road_table_identity_and_bad_input():
                             (lambda: road(1.0, 2), ValueError, "derivative")]:
         with pytest.raises(exc, match=match):
             bad()
+
+
+def test_hermite_grid_step_and_size_limit():
+    """Mutation testing (issue 21.6): the FunctionRoad table has step exactly spacing/20 from 0 to
+    length (``ceil(20 L / spacing) + 1`` points); exactly MAX_GRID_POINTS points are allowed, one
+    more is refused with the ratio length/spacing in the message."""
+    from bvi_lib.road import MAX_GRID_POINTS, hermite_grid
+
+    g = hermite_grid(2.0, 0.1)
+    assert g.size == 401 and g[0] == 0.0 and g[-1] == 2.0
+    assert np.allclose(np.diff(g), 0.005, rtol=1e-12, atol=0)
+    assert hermite_grid(float(MAX_GRID_POINTS - 1), 20.0).size == MAX_GRID_POINTS
+    with pytest.raises(ValueError, match=r"^length/spacing = 2e\+05: the road's table would need 4000001 points "
+                                         r"\(at most 4000000\); raise spacing or shorten length$"):
+        hermite_grid(1e4, 0.05)
+
+
+def test_function_road_defaults_and_slope_argument():
+    """Mutation testing (issue 21.6): FunctionRoad's documented defaults (spacing 0.1 m, as
+    RoadProfile; not kinked), a callable slope is used as given (a slope of 2x the true one makes
+    another table, so another fingerprint), and a non-callable slope is refused naming its type."""
+    road = bvi.FunctionRoad(lambda s: 1e-3 * s, 10.0)
+    assert road.spacing == 0.1 and road.kinked is False
+    given = bvi.FunctionRoad(lambda s: 1e-3 * s, 10.0, slope=lambda s: np.full_like(s, 2e-3))
+    assert given.fingerprint != road.fingerprint
+    with pytest.raises(TypeError, match=r"^slope must be None or a callable dr/ds, got int$"):
+        bvi.FunctionRoad(lambda s: 1e-3 * s, 10.0, slope=5)

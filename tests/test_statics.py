@@ -322,3 +322,25 @@ def test_continuity_across_basis_switch(case):
         out.append(beam_column_deflection(b, x, derivative=(0, 1, 2, 3), **{"settle": False, **kw}))
     for below, above in zip(*out):
         assert np.max(np.abs(above - below)) < 1e-10 * np.max(np.abs(below))
+
+
+def test_membrane_tension_converges_and_checks_its_inputs():
+    """Mutation testing (issue 21.6): the trapezoid rule on n_points samples converges to the closed
+    form of test_membrane_tension_of_centre_settlement as O(h^2): at the smallest allowed 101 points
+    it is off by about 1e-8, at the default 20001 points (200^2 times finer) within 1e-11, so
+    n_points is used and its default is honoured (numpy's default 50 points would be off by 4e-8).  Bad EA,
+    n_points and bridge are refused with messages naming the parameter, its range and the type."""
+    d, EA = 0.072, 32e9 * 0.76
+    b = bvi.Bridge(spans=[L, L], EI=EI_T21, m=M_T21, settlement={1: d})
+    exact = EA * 12 * d**2 / (5 * L) / (2 * 2 * L)
+    assert bvi.settlement_membrane_tension(b, EA) == pytest.approx(exact, rel=1e-11)
+    coarse = bvi.settlement_membrane_tension(b, EA, n_points=101)
+    assert 3e-9 < abs(coarse / exact - 1) < 3e-8
+    with pytest.raises(ValueError, match=r"^n_points must be an integer in \[101, 1e\+07\], got 100$"):
+        bvi.settlement_membrane_tension(b, EA, n_points=100)
+    with pytest.raises(ValueError, match=r"^n_points must be an integer in \[101, 1e\+07\], got 10000001$"):
+        bvi.settlement_membrane_tension(b, EA, n_points=10**7 + 1)
+    with pytest.raises(ValueError, match=r"^EA \[N\] must be a finite number > 0, got -1.0$"):
+        bvi.settlement_membrane_tension(b, -1.0)
+    with pytest.raises(TypeError, match=r"^bridge must be a Bridge \(bvi_lib.Bridge\), got str"):
+        bvi.settlement_membrane_tension("18+18", EA)

@@ -112,3 +112,24 @@ def test_as_systems_takes_one_vehicle_or_a_list():
     assert len(as_systems([q, bvi.MovingForce(P=1e4)])) == 2
     with pytest.raises(ValueError, match="^vehicles: at least one vehicle is needed$"):
         as_systems([])
+
+
+def test_quarter_car_and_moving_force_systems_written_out():
+    """Mutation testing (issue 21.6): the matrices the solver gets, written out by hand.  A quarter
+    car m z'' + c (z' - u') + k (z - u) = 0 is M = [[m]], C = [[c]], K = [[k]], one axle attached
+    to z with a = [[1]] at offset 0, contact k and c, static load m g, body DOF 0; a moving force
+    has no DOF (0 x 0 matrices, a of shape (1, 0)), one axle at offset 0 carrying P."""
+    from bvi_lib.bridge import G
+
+    s = bvi.QuarterCar(1000.0, 4e5, 1e3).system()
+    for got, want in ((s.M, [[1000.0]]), (s.C, [[1e3]]), (s.K, [[4e5]]), (s.a, [[1.0]]), (s.offsets, [0.0]),
+                      (s.kc, [4e5]), (s.cc, [1e3]), (s.Ws, [1000.0 * G])):
+        got = np.asarray(got)
+        assert got.shape == np.shape(want) and np.allclose(got, want, rtol=1e-15, atol=0)
+    assert s.body == 0 and s.dof_names == ("z",) and s.n_dof == 1 and s.n_axles == 1
+    f = bvi.MovingForce(1e4).system()
+    assert f.M.shape == f.C.shape == f.K.shape == (0, 0) and f.a.shape == (1, 0)
+    for got in (f.offsets, f.kc, f.cc):
+        assert got.shape == (1,) and np.all(got == 0.0)
+    assert f.Ws.shape == (1,) and f.Ws[0] == 1e4
+    assert f.body is None and f.dof_names == () and f.n_dof == 0 and f.n_axles == 1
