@@ -92,8 +92,12 @@ def compare(source: str, item: str, thesis: float, reproduced: float,
         entry["reason"] = reason
     path = os.environ.get(REPORT_ENV)
     if path:
-        with open(path, "a", encoding="utf-8") as fh:
-            fh.write(json.dumps(entry) + "\n")
+        try:
+            with open(path, "a", encoding="utf-8") as fh:
+                fh.write(json.dumps(entry) + "\n")
+        except OSError as exc:
+            raise type(exc)(exc.errno, f"{REPORT_ENV}={path!r}: cannot append the report item "
+                                       f"({exc.strerror}); unset it or name a writable file") from exc
     if not quiet:
         flag = "ok " if within else "OFF"
         print(f"[{flag}] {source} | {item}: thesis {thesis:.6g}, reproduced {reproduced:.6g} "

@@ -673,6 +673,11 @@ NEW_CASES = [
      "BVI_KERNEL_START_TIMEOUT"),
     ("BVI_KERNEL_START_TIMEOUT 0", with_env(rp.start_timeout, BVI_KERNEL_START_TIMEOUT="0"), V,
      "BVI_KERNEL_START_TIMEOUT"),
+    ("BVI_NBVAL_DIR inside the repository", lambda: with_env(lambda: _root_conftest().nbval_kernel_dir(),
+                                                             BVI_NBVAL_DIR=str(_root_conftest().ROOT / "output"))(), V,
+     "BVI_NBVAL_DIR must lie outside the repository"),
+    ("BVI_REPORT_FILE a folder", lambda: with_env(lambda: bvi.compare("T", "f", 1.0, 1.0, 0.1, quiet=True),
+                                                  BVI_REPORT_FILE=_tmp())(), IsADirectoryError, "BVI_REPORT_FILE"),
     # ---- panels ---------------------------------------------------------------------------------------------
     ("Control.slider name ''", lambda: CTL(name=""), V, "name"),
     ("Control.slider name 5", lambda: CTL(name=5), T, "name"),
@@ -906,6 +911,17 @@ def _tmp():
     d = tempfile.mkdtemp(prefix="bvi-badinput-")
     atexit.register(shutil.rmtree, d, True)
     return d
+
+
+@lru_cache(maxsize=None)
+def _root_conftest():
+    """The repository's conftest.py (``import conftest`` finds tests/conftest.py)."""
+    import importlib.util
+    from pathlib import Path
+    spec = importlib.util.spec_from_file_location("root_conftest", Path(__file__).resolve().parent.parent / "conftest.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
 
 
 def _ax():
