@@ -203,3 +203,34 @@ def test_thesis_spectrum_rejects_bad_input():
         bvi.amplitude_spectrum(np.ones(8), 1e-5, convention="thesis")
     with pytest.raises(ValueError, match="n \\(samples\\)"):
         bvi.metrics.thesis_fft_length(1, 1e-4)
+
+
+def test_metrics_messages_and_edges_written_out():
+    """Mutation testing (issue 21.6): each metric names the bad parameter exactly, a one-sample
+    record is legal (min = max = rms = the sample), an empty or all-zero reference has no peak,
+    spectral_peak searches from 0 Hz by default, traversed_spectrum samples at dt = 1 ms by default
+    (a record of length / (speed dt) samples: 10 m at 10 m/s -> 1000 samples -> 501 lines)."""
+    import bvi_lib.metrics as mt
+
+    assert mt.extremes([2.0]) == {"min": 2.0, "max": 2.0, "rms": 2.0}
+    for call, exc, msg in [
+            (lambda: mt.extremes("abc"), TypeError, r"^a must be an array of numbers"),
+            (lambda: mt.extremes([]), ValueError, r"^a: empty record$"),
+            (lambda: mt.peak_error("abc", [1.0]), TypeError, r"^y must be an array of numbers"),
+            (lambda: mt.peak_error([1.0], "abc"), TypeError, r"^reference must be an array of numbers"),
+            (lambda: mt.peak_error([], []), ValueError,
+             r"^reference is identically zero \(or empty\): no peak to relate the error to$"),
+            (lambda: mt.peak_error([1.0], [0.0]), ValueError, r"^reference is identically zero"),
+            (lambda: mt.linear_r2("abc", [1.0, 2.0, 3.0]), TypeError, r"^x must be an array of numbers"),
+            (lambda: mt.linear_r2([1.0, 2.0, 3.0], "abc"), TypeError, r"^y must be an array of numbers"),
+            (lambda: mt.linear_r2([1.0, 1.0, 1.0], [1.0, 2.0, 3.0]), ValueError,
+             r"^x and y must not be constant \(R\^2 undefined\)$"),
+            (lambda: mt.spectral_peak("abc", [1.0]), TypeError, r"^f must be an array of numbers"),
+            (lambda: mt.traversed_spectrum(np.sin, "10", 10.0), TypeError, r"^speed must be"),
+            (lambda: mt.traversed_spectrum(np.sin, 10.0, "10"), TypeError, r"^length must be"),
+            (lambda: mt.traversed_spectrum(np.sin, 10.0, 10.0, "1e-3"), TypeError, r"^dt must be")]:
+        with pytest.raises(exc, match=msg):
+            call()
+    assert mt.spectral_peak([0.5, 2.0], [3.0, 1.0]) == (0.5, 3.0)
+    f, A = mt.traversed_spectrum(lambda x: np.sin(2 * np.pi * x), 10.0, 10.0)
+    assert f.size == 501
