@@ -234,3 +234,20 @@ def test_metrics_messages_and_edges_written_out():
     assert mt.spectral_peak([0.5, 2.0], [3.0, 1.0]) == (0.5, 3.0)
     f, A = mt.traversed_spectrum(lambda x: np.sin(2 * np.pi * x), 10.0, 10.0)
     assert f.size == 501
+
+
+def test_peak_statistics_mode_and_messages():
+    """Mutation testing (issue 21.6): three spectra on lines 1, 2, 3 Hz peaking at 3, 3 and 1 Hz:
+    the modal peak is 3 Hz (not the lowest peak), held by 2 of 3 realizations, on a line spacing of
+    1 Hz; bad f and S are named, and a 1-D S is refused (S must be (n_realizations, n_f))."""
+    import bvi_lib.metrics as mt
+
+    f = np.array([1.0, 2.0, 3.0])
+    S = np.array([[0.0, 1.0, 2.0], [0.0, 1.0, 5.0], [4.0, 1.0, 0.0]])
+    st = mt.peak_statistics(f, S)
+    assert st.df == 1.0 and st.f_mode == 3.0 and st.share == pytest.approx(2 / 3)
+    for call, exc, msg in [(lambda: mt.peak_statistics("abc", S), TypeError, r"^f must be an array of numbers"),
+                           (lambda: mt.peak_statistics(f, "abc"), TypeError, r"^S must be an array of numbers"),
+                           (lambda: mt.peak_statistics(f, S[0]), ValueError, r"^S must be 2-dimensional")]:
+        with pytest.raises(exc, match=msg):
+            call()
