@@ -26,6 +26,7 @@ import numpy as np
 from .studies import HYPOTHESES, LEVELS, base_model
 from .figures import HYP_STYLE
 from .panel_tables import ShippedTables, table_name
+from ..checks import check_bool, check_int, check_path
 from ..identify import posterior, synthetic_likelihood
 from ..panels import Control, Panel, View, steady_ylim
 
@@ -39,6 +40,8 @@ SEED = 10
 
 def warm(cache_dir, n_sims: int = N_SIMS) -> int:
     """Build (or load) the likelihood tables of every speed and class the panel offers; returns their number."""
+    cache_dir = check_path("cache_dir", cache_dir)
+    n_sims = check_int("n_sims", n_sims, 8)
     n = 0
     for h in HYPOTHESES:
         for v in SPEEDS:
@@ -94,6 +97,10 @@ def identification_panel(cache_dir=None, n_sims: int = N_SIMS, shipped: bool = T
     shipped : bool
         Use the shipped tables (after their check); False builds every table.
     """
+    if cache_dir is not None:
+        cache_dir = check_path("cache_dir", cache_dir)
+    n_sims = check_int("n_sims", n_sims, 8)
+    shipped = check_bool("shipped", shipped)
     store = ShippedTables() if shipped else None
     liks = {}
 
