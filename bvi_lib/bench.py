@@ -67,19 +67,30 @@ def _header(title: str) -> None:
 
 @contextlib.contextmanager
 def kernel_timer():
-    """Record the wall time of every call of the coupled kernel inside the block: yields the list."""
-    times, kernel = [], newmark.run_coupled
+    """Record the wall time of the coupled kernel of every run inside the block (the sum over the
+    blocks of steps of a run, :func:`bvi_lib.simulate.run_kernel`): yields the list, one per run."""
+    import importlib
+
+    sim = importlib.import_module(f"{__package__}.simulate")     # the module (bvi_lib.simulate is the function)
+
+    times, kernel, runner = [], newmark.run_convoy, sim.run_kernel
+
+    def run(*args, **kw):
+        times.append(0.0)
+        return runner(*args, **kw)
 
     def timed(*args):
         t0 = time.perf_counter()
         out = kernel(*args)
-        times.append(time.perf_counter() - t0)
+        if not times:
+            times.append(0.0)
+        times[-1] += time.perf_counter() - t0
         return out
-    newmark.run_coupled = timed
+    newmark.run_convoy, sim.run_kernel = timed, run
     try:
         yield times
     finally:
-        newmark.run_coupled = kernel
+        newmark.run_convoy, sim.run_kernel = kernel, runner
 
 
 def _best(fn, repeat):

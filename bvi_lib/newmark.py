@@ -116,10 +116,10 @@ def _copy(dst, src):
 
 @njit(cache=True, inline="always")
 def _record(n, qs, qds, qdds, zs, zds, zdds, phi, dphi, A, kc, cc, Ws, u0, du0, v,
-            q, qd, qdd, Z, Zd, Zdd, F):
-    """Store the state of step n and the contact forces it implies."""
+            q, qd, qdd, Z, Zd, Zdd, F, adof_lo, adof_hi):
+    """Store the state of step n and the contact forces it implies (axle k's attachment
+    ``A[k]`` is read on its vehicle's DOFs ``adof_lo[k]:adof_hi[k]`` only, see :func:`run_convoy`)."""
     na, nb = phi.shape[1], phi.shape[2]
-    nv = zs.size
     _store(q, n, qs); _store(qd, n, qds); _store(qdd, n, qdds)
     _store(Z, n, zs); _store(Zd, n, zds); _store(Zdd, n, zdds)
     for kk in range(na):
@@ -128,59 +128,94 @@ def _record(n, qs, qds, qdds, zs, zds, zdds, phi, dphi, A, kc, cc, Ws, u0, du0, 
             w += phi[n, kk, i] * qs[i]
             wd += phi[n, kk, i] * qds[i] + v * dphi[n, kk, i] * qs[i]
         az = 0.0; azd = 0.0
-        for j in range(nv):
+        for j in range(adof_lo[kk], adof_hi[kk]):
             az += A[kk, j] * zs[j]
             azd += A[kk, j] * zds[j]
         F[n, kk] = kc[kk] * (az - u0[n, kk] - w) + cc[kk] * (azd - du0[n, kk] - wd) - Ws[kk]
 
 
+def one_vehicle(n_dof: int, n_axles: int) -> tuple:
+    """The ``blocks`` argument of :func:`run_convoy` when all DOFs and axles form one vehicle."""
+    dof = np.zeros(n_dof, dtype=np.int64), np.full(n_dof, n_dof, dtype=np.int64)
+    axle = (np.zeros(n_axles, dtype=np.int64), np.full(n_axles, n_dof, dtype=np.int64),
+            np.zeros(n_axles, dtype=np.int64), np.full(n_axles, n_axles, dtype=np.int64))
+    return dof + axle
+
+
+def run_coupled(bridge, vehicle, axles, v, k, state0, out, blocks=None):
+    """Coupled scheme; fills the output arrays, returns (status, step): :func:`run_convoy`
+    with `blocks` (default: all DOFs and axles one vehicle, :func:`one_vehicle`)."""
+    if blocks is None:
+        blocks = one_vehicle(vehicle[0].shape[0], axles[0].shape[1])
+    return run_convoy(bridge, vehicle, blocks, axles, v, k, state0, out)
+
+
 @njit(cache=True)
-def run_coupled(bridge, vehicle, axles, v, k, state0, out):
+def run_convoy(bridge, vehicle, blocks, axles, v, k, state0, out):
     """Coupled scheme; fills the output arrays, returns (status, step).
 
     The arguments are grouped as in the module docstring: ``bridge = (omega2,
     cb)``, ``vehicle = (Mv, Cv, Kv, A, kc, cc, Ws)``, ``axles = (phi, dphi,
     u0, du0)``, the speed ``v``, the Newmark constants ``k``, ``state0 = (X0,
-    Xd0, Xdd0)`` and ``out = (q, qd, qdd, Z, Zd, Zdd, F)``.
+    Xd0, Xdd0)`` and ``out = (q, qd, qdd, Z, Zd, Zdd, F)``; ``blocks = (dof_lo,
+    dof_hi, adof_lo, adof_hi, axle_lo, axle_hi)`` (int arrays) say which vehicle
+    each DOF and axle belongs to: DOF ``j`` couples to the DOFs ``dof_lo[j]:dof_hi[j]``
+    of its vehicle, axle ``k`` is attached to the DOFs ``adof_lo[k]:adof_hi[k]`` and
+    its vehicle's axles are ``axle_lo[k]:axle_hi[k]`` (vehicles are independent
+    blocks of ``M, C, K``: :meth:`bvi_lib.simulate.Convoy.blocks`).
 
     The effective matrix of a step is ``[[D + sum_k phi_k beta_k^T, -sum_k alpha_k phi_k a_k^T],
     [-sum_k a_k beta_k^T, Kvv]]`` with ``D`` diagonal (bridge), ``Kvv`` constant (vehicles),
     ``alpha_k = kc_k + a1 cc_k`` and ``beta_k = alpha_k phi_k + v cc_k dphi_k``.  It is solved
-    exactly by eliminating the vehicle DOFs (constant ``Kvv^-1``) and applying the
-    Sherman-Morrison-Woodbury formula to the diagonal-plus-rank-n_axles bridge block:
-    O(n_modes n_axles + n_dof_v^2 + n_axles^3) per step instead of a dense LU.
+    exactly by eliminating the vehicle DOFs, vehicle by vehicle (constant ``Kvv^-1``, inverted
+    block by block), which leaves the bridge block ``S = D + sum_l u_l beta_l^T`` with
+    ``u_l = phi_l - sum_k alpha_k (a_k . Kvv^-1 a_l) phi_k`` (k over the axles of l's vehicle).
+    With at most as many axles as modes, ``S`` is solved by the Sherman-Morrison-Woodbury
+    formula (an n_axles x n_axles system); with more axles than modes ``S`` itself is
+    assembled and solved (n_modes x n_modes).  Per step this costs
+    O(n_modes n_axles min(n_axles, n_modes) + sum of the vehicles' n_dof^2), linear in the
+    number of vehicles of a convoy, instead of a dense LU of the whole system.
     """
     omega2, cb = bridge
     Mv, Cv, Kv, A, kc, cc, Ws = vehicle
+    dof_lo, dof_hi, adof_lo, adof_hi, axle_lo, axle_hi = blocks
     phi, dphi, u0, du0 = axles
     X0, Xd0, Xdd0 = state0
     q, qd, qdd, Z, Zd, Zdd, F = out
     ns, na, nb = phi.shape
     nv = Mv.shape[0]
     a0, a1 = k[0], k[1]
-    Dinv = 1.0 / (omega2 + a0 + a1 * cb)
+    Dm = omega2 + a0 + a1 * cb
+    Dinv = 1.0 / Dm
     Kvv = Kv + a0 * Mv + a1 * Cv
-    Kvinv = np.linalg.inv(Kvv) if nv > 0 else np.zeros((0, 0))
+    Kvinv = np.zeros((nv, nv))
+    j0 = 0
+    while j0 < nv:                               # one inverse per vehicle (block)
+        j1 = dof_hi[j0]
+        Kvinv[j0:j1, j0:j1] = np.linalg.inv(np.ascontiguousarray(Kvv[j0:j1, j0:j1]))
+        j0 = j1
     KA = np.zeros((nv, na))                      # Kvv^-1 a_k
     for kk in range(na):
-        for i in range(nv):
+        for i in range(adof_lo[kk], adof_hi[kk]):
             s = 0.0
-            for j in range(nv):
+            for j in range(adof_lo[kk], adof_hi[kk]):
                 s += Kvinv[i, j] * A[kk, j]
             KA[i, kk] = s
-    Gm = np.zeros((na, na))                      # a_k . Kvv^-1 a_l
+    Gm = np.zeros((na, na))                      # a_k . Kvv^-1 a_l (zero between vehicles)
     for kk in range(na):
-        for l in range(na):
+        for l in range(axle_lo[kk], axle_hi[kk]):
             s = 0.0
-            for j in range(nv):
+            for j in range(adof_lo[kk], adof_hi[kk]):
                 s += A[kk, j] * KA[j, l]
             Gm[kk, l] = s
     alpha = kc + a1 * cc
+    direct = na > nb
     qn = X0[:nb].copy(); qdn = Xd0[:nb].copy(); qddn = Xdd0[:nb].copy()
     zn = X0[nb:].copy(); zdn = Xd0[nb:].copy(); zddn = Xdd0[nb:].copy()
     y1b = np.empty(nb); y2b = np.empty(nb); y1v = np.empty(nv); y2v = np.empty(nv)
     rb = np.empty(nb); rv = np.empty(nv); zc = np.empty(nv); p = np.empty(nb)
     U = np.empty((nb, na)); B = np.empty((nb, na)); H = np.empty((na, na)); c = np.empty(na)
+    S = np.empty((nb, nb))
     sk = np.empty(na); tk = np.empty(na); xb = np.empty(nb); xv = np.empty(nv)
     for n in range(ns):
         if n > 0:
@@ -192,7 +227,7 @@ def run_coupled(bridge, vehicle, axles, v, k, state0, out):
                     s += phi[n, kk, i] * y2b[i]
                 sk[kk] = s
                 t = 0.0
-                for j in range(nv):
+                for j in range(adof_lo[kk], adof_hi[kk]):
                     t += A[kk, j] * y2v[j]
                 tk[kk] = t
             # right-hand sides (external loads + Newmark history, with C at t_{n+1})
@@ -200,7 +235,7 @@ def run_coupled(bridge, vehicle, axles, v, k, state0, out):
                 rb[i] = y1b[i] + cb[i] * y2b[i]
             for j in range(nv):
                 s = 0.0
-                for l in range(nv):
+                for l in range(dof_lo[j], dof_hi[j]):
                     s += Mv[j, l] * y1v[l] + Cv[j, l] * y2v[l]
                 rv[j] = s
             for kk in range(na):
@@ -209,59 +244,70 @@ def run_coupled(bridge, vehicle, axles, v, k, state0, out):
                 for i in range(nb):
                     rb[i] += phi[n, kk, i] * fb
                 fv = ext - cc[kk] * sk[kk]
-                for j in range(nv):
+                for j in range(adof_lo[kk], adof_hi[kk]):
                     rv[j] += A[kk, j] * fv
             # eliminate the vehicles: z = Kvv^-1 rv, rb' = rb + sum alpha_k phi_k (a_k . z)
             for i in range(nv):
                 s = 0.0
-                for j in range(nv):
+                for j in range(dof_lo[i], dof_hi[i]):
                     s += Kvinv[i, j] * rv[j]
                 zc[i] = s
             for kk in range(na):
                 s = 0.0
-                for j in range(nv):
+                for j in range(adof_lo[kk], adof_hi[kk]):
                     s += A[kk, j] * zc[j]
                 for i in range(nb):
                     rb[i] += alpha[kk] * phi[n, kk, i] * s
-            # Schur complement D + U B^T, Woodbury
+            # Schur complement D + U B^T
             for l in range(na):
                 for i in range(nb):
                     s = phi[n, l, i]
-                    for kk in range(na):
+                    for kk in range(axle_lo[l], axle_hi[l]):
                         s -= alpha[kk] * Gm[kk, l] * phi[n, kk, i]
                     U[i, l] = s
                     B[i, l] = alpha[l] * phi[n, l, i] + v * cc[l] * dphi[n, l, i]
-            for i in range(nb):
-                p[i] = Dinv[i] * rb[i]
-            for l in range(na):
-                s = 0.0
+            if direct:                           # more axles than modes: solve S itself
                 for i in range(nb):
-                    s += B[i, l] * p[i]
-                c[l] = s
-                for m in range(na):
-                    s = 1.0 if l == m else 0.0
-                    for i in range(nb):
-                        s += B[i, l] * Dinv[i] * U[i, m]
-                    H[l, m] = s
-            yv = _lu_solve(H, c)
-            for i in range(nb):
-                s = 0.0
+                    for j in range(nb):
+                        s = Dm[i] if i == j else 0.0
+                        for l in range(na):
+                            s += U[i, l] * B[j, l]
+                        S[i, j] = s
+                    xb[i] = rb[i]
+                _lu_solve(S, xb)
+            else:                                # Woodbury
+                for i in range(nb):
+                    p[i] = Dinv[i] * rb[i]
                 for l in range(na):
-                    s += U[i, l] * yv[l]
-                xb[i] = p[i] - Dinv[i] * s
+                    s = 0.0
+                    for i in range(nb):
+                        s += B[i, l] * p[i]
+                    c[l] = s
+                    for m in range(na):
+                        s = 1.0 if l == m else 0.0
+                        for i in range(nb):
+                            s += B[i, l] * Dinv[i] * U[i, m]
+                        H[l, m] = s
+                yv = _lu_solve(H, c)
+                for i in range(nb):
+                    s = 0.0
+                    for l in range(na):
+                        s += U[i, l] * yv[l]
+                    xb[i] = p[i] - Dinv[i] * s
             for j in range(nv):
                 xv[j] = zc[j]
             for kk in range(na):
                 s = 0.0
                 for i in range(nb):
                     s += B[i, kk] * xb[i]          # B[:, k] = beta_k
-                for j in range(nv):
+                for j in range(adof_lo[kk], adof_hi[kk]):
                     xv[j] += KA[j, kk] * s
             advance(xb, qn, qdn, qddn, k)
             advance(xv, zn, zdn, zddn, k)
             if not (_finite(qn) and _finite(zn)):
                 return DIVERGED, n
-        _record(n, qn, qdn, qddn, zn, zdn, zddn, phi, dphi, A, kc, cc, Ws, u0, du0, v, q, qd, qdd, Z, Zd, Zdd, F)
+        _record(n, qn, qdn, qddn, zn, zdn, zddn, phi, dphi, A, kc, cc, Ws, u0, du0, v, q, qd, qdd, Z, Zd, Zdd, F,
+                adof_lo, adof_hi)
     return OK, ns
 
 
@@ -489,6 +535,7 @@ def run_iterative(bridge, vehicle, axles, v, k, state0, control, out, iters):
                 s += phi[n, kk, i] ** 2
             phimax = max(phimax, np.sqrt(s))
     q_floor = w_floor / phimax if phimax > 0.0 else w_floor
+    adof_lo = np.zeros(na, dtype=np.int64); adof_hi = np.full(na, nv, dtype=np.int64)
     qn = X0[:nb].copy(); qdn = Xd0[:nb].copy(); qddn = Xdd0[:nb].copy()
     zn = X0[nb:].copy(); zdn = Xd0[nb:].copy(); zddn = Xdd0[nb:].copy()
     qj = np.empty(nb); qdj = np.empty(nb); qddj = np.empty(nb); qold = np.empty(nb); hb = np.empty(nb)
@@ -580,5 +627,6 @@ def run_iterative(bridge, vehicle, axles, v, k, state0, control, out, iters):
             _copy(qn, qj); _copy(qdn, qdj); _copy(qddn, qddj)
             _copy(zn, zj); _copy(zdn, zdj); _copy(zddn, zddj)
         iters[n] = it
-        _record(n, qj, qdj, qddj, zj, zdj, zddj, phi, dphi, A, kc, cc, Ws, u0, du0, v, q, qd, qdd, Z, Zd, Zdd, F)
+        _record(n, qj, qdj, qddj, zj, zdj, zddj, phi, dphi, A, kc, cc, Ws, u0, du0, v, q, qd, qdd, Z, Zd, Zdd, F,
+                adof_lo, adof_hi)
     return OK, ns

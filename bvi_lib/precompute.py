@@ -39,6 +39,12 @@ _ROAD_STEP = 5e-3        # m, finest interpolation grid when there is roughness
 #: of a warm run); longer tables are rebuilt every run rather than kept.
 KEEP_AXLE_BYTES = 64 * 2**20
 
+#: Steps per block when a run's axle table is larger than :data:`KEEP_AXLE_BYTES`: the coupled
+#: kernel then runs block by block on tables of this many steps (:meth:`Precomputation.axle_rows`),
+#: evaluated just before use, instead of one table of the whole run (174 MB for 40 modes at
+#: dt = 1e-5, rebuilt every run: most of such a run's time went into writing and reading it).
+AXLE_BLOCK_STEPS = 4096
+
 #: Road tables kept per basis (the oldest is dropped): a Monte Carlo meets a new road each run.
 KEEP_PROFILES = 16
 
@@ -226,6 +232,23 @@ class Precomputation:
         phi.flags.writeable = dphi.flags.writeable = False
         if 2 * phi.nbytes <= KEEP_AXLE_BYTES:
             self._axles = (key, (phi, dphi))
+        return phi, dphi
+
+
+    def axle_bytes(self, n_steps: int, n_axles: int) -> int:
+        """Bytes of the axle tables ``phi, dphi`` of a run (:meth:`axle_modes`)."""
+        return 2 * 8 * n_steps * n_axles * self.modes.n_modes
+
+    def has_axles(self, key) -> bool:
+        """Whether the axle table kept is the one of the kinematics `key` (:meth:`axle_modes`)."""
+        return self._axles is not None and self._axles[0] == key
+
+    def axle_rows(self, x, on, lo: int, hi: int) -> tuple:
+        """Rows ``lo:hi`` of :meth:`axle_modes` (the same values, bit for bit), built now and not
+        kept: ``phi, dphi`` of shape (hi - lo, n_axles, n_modes)."""
+        shape = (hi - lo, x.shape[1], self.modes.n_modes)
+        phi, dphi = np.zeros(shape), np.zeros(shape)
+        self.mode_table.fill(x[lo:hi], on[lo:hi], phi, dphi)
         return phi, dphi
 
 

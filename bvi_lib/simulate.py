@@ -48,6 +48,7 @@ from .checks import check_bool, check_choice, check_instance, check_int, check_n
 from .metrics import impact_factor, static_response
 from .modal import ModalBasis
 from .plotting import plot_crossing
+from . import precompute
 from .precompute import Precomputation, shared_precomputation
 from .road import FunctionRoad, Road, RoadProfile, ShiftedProfile, check_length, check_sampling, road_function
 from .statics import initial_deflection
@@ -359,6 +360,21 @@ class Convoy:
     def n_dof(self) -> int:
         return self.M.shape[0]
 
+    def blocks(self) -> tuple:
+        """The vehicles as independent blocks, the ``blocks`` argument of
+        :func:`bvi_lib.newmark.run_convoy`: ``(dof_lo, dof_hi)`` the DOF range of the vehicle
+        of each DOF, shape (n_dof,), ``(adof_lo, adof_hi)`` that of each axle and
+        ``(axle_lo, axle_hi)`` the axles of each axle's vehicle, shape (n_axles,) (int64)."""
+        nv, na = self.n_dof, self.offsets.size
+        ends = np.append(self.dof_offsets, nv).astype(np.int64)
+        dof_lo, dof_hi = np.zeros(nv, dtype=np.int64), np.zeros(nv, dtype=np.int64)
+        for i in range(self.dof_offsets.size):
+            dof_lo[ends[i]:ends[i + 1]], dof_hi[ends[i]:ends[i + 1]] = ends[i], ends[i + 1]
+        owner = np.asarray(self.owner, dtype=np.int64)
+        first = np.searchsorted(owner, owner, side="left").astype(np.int64)
+        last = np.searchsorted(owner, owner, side="right").astype(np.int64)
+        return dof_lo, dof_hi, ends[owner], ends[owner + 1], first, last
+
     @classmethod
     def of(cls, systems, gap: float, weight: bool = True) -> "Convoy":
         """Vehicles in order, `gap` metres from a rear axle to the next front axle."""
@@ -404,11 +420,14 @@ def time_grid(length: float, convoy: Convoy, speed: float, dt: float, t_extra: f
 
 
 def axle_tables(tables: Precomputation, road, initial: str, x, on, speed: float, dt: float, offsets,
-                off_road=None):
+                off_road=None, modes_table: bool = True):
     """What the kernels read under every axle at every step.
 
     Parameters
     ----------
+    modes_table : bool
+        False: return None for ``phi, dphi`` (the kernel then evaluates them block by
+        block, :meth:`~bvi_lib.precompute.Precomputation.axle_rows`).
     off_road : (Road, approach, exit), optional
         The whole road when it continues beyond the bridge: off the bridge
         the tires then follow it, ``u0 = w0(end) + r(x + approach) - r(end +
@@ -433,7 +452,7 @@ def axle_tables(tables: Precomputation, road, initial: str, x, on, speed: float,
     """
     L = tables.bridge.length
     profile = tables.profile(road, initial)
-    phi, dphi = tables.axle_modes(x, on, (speed, dt, x.shape[0], tuple(offsets), float(x[0, 0])))   # x[0, 0]: approach
+    phi, dphi = tables.axle_modes(x, on, axle_key(x, speed, dt, offsets)) if modes_table else (None, None)
     u0, du0 = road_levels(profile, x, on, L, speed, off_road)
     if getattr(road, "kinked", False):
         h = 0.5 * speed * dt
@@ -441,6 +460,19 @@ def axle_tables(tables: Precomputation, road, initial: str, x, on, speed: float,
         du0 = (road_levels(profile, ahead, (ahead >= 0) & (ahead <= L), L, speed, off_road)[0]
                - road_levels(profile, behind, (behind >= 0) & (behind <= L), L, speed, off_road)[0]) / dt
     return phi, dphi, u0, du0
+
+
+def axle_key(x, speed: float, dt: float, offsets) -> tuple:
+    """What identifies the axle positions of a run (speed, dt, steps, offsets, approach: x[0, 0])."""
+    return speed, dt, x.shape[0], tuple(offsets), float(x[0, 0])
+
+
+def blockwise_axles(tables: Precomputation, scheme: str, x, speed: float, dt: float, offsets) -> bool:
+    """Whether the coupled kernel evaluates the axle tables block by block (:func:`run_kernel`):
+    when the whole table is beyond :data:`~bvi_lib.precompute.KEEP_AXLE_BYTES` (it would not be
+    kept) and is not the one kept.  The iterative scheme reads the whole table (its floor of q)."""
+    return (scheme == "coupled" and tables.axle_bytes(*x.shape) > precompute.KEEP_AXLE_BYTES
+            and not tables.has_axles(axle_key(x, speed, dt, offsets)))
 
 
 def road_levels(profile, x, on, L: float, speed: float, off_road=None):
@@ -495,22 +527,48 @@ def initial_state(convoy: Convoy, n_modes: int, phi0, u00, du00):
     return X0, Xd0, Xdd0
 
 
-def run_kernel(scheme, modes, convoy: Convoy, phi, dphi, u0, du0, speed, dt, X0, Xd0, Xdd0, tol, max_iter, t):
+def run_kernel(scheme, modes, convoy: Convoy, phi, dphi, u0, du0, speed, dt, X0, Xd0, Xdd0, tol, max_iter, t,
+               rows=None):
     """Time stepping (:mod:`bvi_lib.newmark`); the histories q, qd, qdd, Z, Zd, Zdd, F
-    and the iterations per step, or ConvergenceError saying where and why."""
-    ns, na, nb = phi.shape
+    and the iterations per step, or ConvergenceError saying where and why.
+
+    With ``phi = dphi = None`` (coupled scheme only) ``rows(lo, hi)`` gives the mode
+    values and slopes of the steps ``lo:hi``, and the kernel runs on blocks of
+    :data:`~bvi_lib.precompute.AXLE_BLOCK_STEPS` steps, each starting from the last
+    state of the one before: bit for bit the run on the whole table (the kernel's
+    first step of a block only records the state it is given), without that table.
+    """
+    ns, na = u0.shape
+    nb = modes.n_modes
     nv = convoy.n_dof
     out = dict(q=np.zeros((ns, nb)), qd=np.zeros((ns, nb)), qdd=np.zeros((ns, nb)),
                Z=np.zeros((ns, nv)), Zd=np.zeros((ns, nv)), Zdd=np.zeros((ns, nv)), F=np.zeros((ns, na)))
     iters = np.ones(ns, dtype=np.int64)
     bridge = (modes.omega**2, 2 * modes.bridge.zeta * modes.omega)
     vehicle = (convoy.M, convoy.C, convoy.K, convoy.A, convoy.kc, convoy.cc, convoy.Ws)
-    common = (bridge, vehicle, (phi, dphi, u0, du0), speed, newmark.newmark_constants(dt), (X0, Xd0, Xdd0))
+    k = newmark.newmark_constants(dt)
     hist = (out["q"], out["qd"], out["qdd"], out["Z"], out["Zd"], out["Zdd"], out["F"])
     if scheme == "coupled":
-        status, step = newmark.run_coupled(*common, hist)
+        blocks = convoy.blocks()
+        if phi is not None:
+            status, step = newmark.run_convoy(bridge, vehicle, blocks, (phi, dphi, u0, du0), speed, k,
+                                              (X0, Xd0, Xdd0), hist)
+        else:
+            lo, state = 0, (X0, Xd0, Xdd0)
+            while True:
+                hi = min(lo + precompute.AXLE_BLOCK_STEPS, ns)
+                p, dp = rows(lo, hi)
+                status, step = newmark.run_convoy(bridge, vehicle, blocks, (p, dp, u0[lo:hi], du0[lo:hi]), speed,
+                                                  k, state, tuple(h[lo:hi] for h in hist))
+                step += lo
+                if status != newmark.OK or hi == ns:
+                    break
+                state = tuple(np.concatenate((out[b][hi - 1], out[v][hi - 1]))
+                              for b, v in (("q", "Z"), ("qd", "Zd"), ("qdd", "Zdd")))
+                lo = hi - 1
     else:
-        status, step = newmark.run_iterative(*common, (float(tol), 1e-9, int(max_iter)), hist, iters)
+        status, step = newmark.run_iterative(bridge, vehicle, (phi, dphi, u0, du0), speed, k, (X0, Xd0, Xdd0),
+                                             (float(tol), 1e-9, int(max_iter)), hist, iters)
     hint = "; the coupled scheme solves the same equations without iterating: use scheme='coupled'"
     if status == newmark.DIVERGED:
         raise ConvergenceError(f"the simulation diverged at t = {t[step]:.6g} s (step {step})"
@@ -622,9 +680,13 @@ def simulate(bridge, vehicles, speed: float = 20.0, dt: float = 1e-4, n_modes: i
     t, x, on = time_grid(L, convoy, speed, dt, t_extra, modes.n_modes, a, e)
     rfun, on_bridge_road, off_road = _roads(road, L, a, e)
     check_sampling(rfun, speed, float(np.max(vehicle_frequencies_hz(systems), initial=0.0)))
-    phi, dphi, u0, du0 = axle_tables(tables, on_bridge_road, initial, x, on, speed, dt, convoy.offsets, off_road)
-    X0, Xd0, Xdd0 = initial_state(convoy, modes.n_modes, phi[0], u0[0], du0[0])
-    out, iters = run_kernel(scheme, modes, convoy, phi, dphi, u0, du0, speed, dt, X0, Xd0, Xdd0, tol, max_iter, t)
+    blockwise = blockwise_axles(tables, scheme, x, speed, dt, convoy.offsets)
+    phi, dphi, u0, du0 = axle_tables(tables, on_bridge_road, initial, x, on, speed, dt, convoy.offsets, off_road,
+                                     modes_table=not blockwise)
+    rows = (lambda lo, hi: tables.axle_rows(x, on, lo, hi)) if blockwise else None
+    X0, Xd0, Xdd0 = initial_state(convoy, modes.n_modes, (rows(0, 1)[0] if blockwise else phi)[0], u0[0], du0[0])
+    out, iters = run_kernel(scheme, modes, convoy, phi, dphi, u0, du0, speed, dt, X0, Xd0, Xdd0, tol, max_iter, t,
+                            rows)
     return SimulationResult(time=t, speed=speed, dt=dt, bridge=bridge, modes=modes,
                             vehicles=vlist, systems=systems, axle_offsets=convoy.offsets,
                             axle_vehicle=convoy.owner, dof_offsets=convoy.dof_offsets, q=out["q"], qd=out["qd"],

@@ -30,7 +30,7 @@ from .simulate import simulate
 from .vehicles import QuarterCar
 
 #: The compiled functions a crossing calls: the time-stepping kernel of each scheme and the axle tables.
-KERNELS = {"coupled": newmark.run_coupled, "iterative": newmark.run_iterative, "axle tables": hermite_fill}
+KERNELS = {"coupled": newmark.run_convoy, "iterative": newmark.run_iterative, "axle tables": hermite_fill}
 
 
 def warm(verbose: bool = True) -> dict:

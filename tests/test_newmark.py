@@ -256,3 +256,38 @@ def test_integrate_linear_is_the_exact_discrete_newmark_oscillator():
     Omega = 2 / dt * np.arctan(omega * dt / 2)
     np.testing.assert_allclose(x[:, 0], np.cos(Omega * dt * np.arange(n)), atol=1e-12)
     np.testing.assert_allclose(a[:, 0], -omega**2 * x[:, 0], rtol=1e-9, atol=1e-9)
+
+
+@pytest.mark.parametrize("n_modes, cars", [
+    (10, "half, quarter, half"),          # 5 axles <= 10 modes: Woodbury on the bridge block
+    (4, "half, quarter, half"),           # 5 axles > 4 modes: the bridge block solved directly
+    (6, "quarter x 9"),                   # 9 one-axle vehicles
+])
+def test_convoy_block_solve_equals_the_dense_solve(n_modes, cars):
+    """The coupled kernel eliminates the vehicles block by block (newmark.run_convoy) and solves the
+    bridge block by Woodbury (axles <= modes) or directly (axles > modes).  Independent method: the
+    dense coupled system assembled and solved by numpy at every step (bench.naive_coupled, the same
+    Newmark update), on the same axle tables; a multi-vehicle convoy on a rough road."""
+    import importlib
+    from bvi_lib.bench import naive_coupled
+    stages = importlib.import_module("bvi_lib.simulate")          # the module (bvi.simulate is the function)
+    bridge = thesis.chapter3_bridge(settlement={0: 0.072})
+    vehicles = ([CAR, bvi.QuarterCar(1200.0, 5e5, cv=2e3), CAR] if cars.startswith("half")
+                else [bvi.QuarterCar(1000.0 + 50 * i, 4e5, cv=1e3) for i in range(9)])
+    road, speed, dt = bvi.RoadProfile("B", 36.0, seed=5), 20.0, 2e-3
+    pre = bvi.Precomputation(bvi.modal_analysis(bridge, n_modes))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        res = bvi.simulate(bridge, vehicles, speed, dt=dt, modes=pre, road=road, gap=4.0)
+    convoy = stages.Convoy.of(bvi.vehicles.as_systems(vehicles), 4.0)
+    t, x, on = stages.time_grid(bridge.length, convoy, speed, dt, 0.0, n_modes)
+    phi, dphi, u0, du0 = stages.axle_tables(pre, bvi.road.road_function(road, bridge.length), "exact", x, on,
+                                            speed, dt, convoy.offsets)
+    X0, Xd0, Xdd0 = stages.initial_state(convoy, n_modes, phi[0], u0[0], du0[0])
+    omega = pre.modes.omega
+    q = naive_coupled(omega**2, 2 * bridge.zeta * omega, convoy.M, convoy.C, convoy.K, convoy.A, convoy.kc,
+                      convoy.cc, convoy.Ws, phi, dphi, u0, du0, speed, newmark.newmark_constants(dt), X0, Xd0, Xdd0)
+    assert convoy.offsets.size == (5 if cars.startswith("half") else 9)
+    assert np.abs(res.q).max() > 0
+    np.testing.assert_allclose(res.q, q, rtol=0, atol=1e-9 * np.abs(q).max())
+    print(f"max |q - q_dense| / max |q| = {np.abs(res.q - q).max() / np.abs(q).max():.1e}")

@@ -327,3 +327,26 @@ def test_plain_basis_and_n_modes_reuse_their_tables():
     assert len(precompute.SHARED) == precompute.KEEP_BASES
     assert bvi.simulate(bridge, car, 10.0, dt=1e-3, n_modes=4).tables is not r1.tables    # dropped, rebuilt
     precompute.clear_shared()
+
+
+def test_blockwise_axle_tables_give_the_bits_of_the_whole_table(monkeypatch):
+    """A run whose axle table exceeds precompute.KEEP_AXLE_BYTES runs the coupled kernel block by
+    block on tables evaluated just before use (simulate.run_kernel): the same bits as the run on the
+    whole table (reference: the same run with the limit raised), here with blocks of 97 steps, an
+    approach, a rough road and a convoy, and the whole table is then not built."""
+    from bvi_lib import precompute
+    bridge = thesis.chapter3_bridge(settlement={0: 0.072})
+    cars = [thesis.half_car(), bvi.QuarterCar(1000.0, 4e5)]
+    pre = bvi.Precomputation(bvi.modal_analysis(bridge, 6))
+    kw = dict(dt=1e-3, modes=pre, road=bvi.RoadProfile("B", 60.0, seed=3), approach_length=10.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        whole = bvi.simulate(bridge, cars, 20.0, **kw)
+        monkeypatch.setattr(precompute, "KEEP_AXLE_BYTES", 0)
+        monkeypatch.setattr(precompute, "AXLE_BLOCK_STEPS", 97)
+        built, fresh = [], bvi.Precomputation(pre.modes)
+        monkeypatch.setattr(fresh, "axle_modes", lambda *a: built.append(a))
+        blocks = bvi.simulate(bridge, cars, 20.0, **dict(kw, modes=fresh))
+    assert not built and blocks.n_steps > 10 * 97
+    for name in ("q", "qd", "qdd", "Z", "Zd", "Zdd", "contact_forces"):
+        np.testing.assert_array_equal(getattr(blocks, name), getattr(whole, name))
