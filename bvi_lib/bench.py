@@ -40,9 +40,9 @@ import numpy as np
 from . import cluster, newmark
 from .bridge import Bridge, Prestress
 from .road import RoadProfile
-from .sweep import sweep
-from .modal import modal_analysis
-from .precompute import Precomputation, clear_shared
+from .sweep import chunk_plan, sweep
+from .modal import clear_memory as clear_modal_memory, modal_analysis
+from .precompute import AXLE_BLOCK_STEPS, KEEP_AXLE_BYTES, Precomputation, clear_shared
 from .simulate import Convoy, initial_state, simulate
 from .statics import initial_deflection, static_deflection
 from .thesis.params import RITZ_FUNCTIONS, THESIS_HOURS, chapter3_bridge, chapter4_bridge, half_car, table_4_2_quarter_car
@@ -109,7 +109,10 @@ def _bridge_rows():
     rows = []
     for method in ("ritz", "fe"):
         modes = modal_analysis(bridge, 10, method)
-        rows.append((f"modal_analysis 2 x 18 m, 10 modes, {method}", _best(lambda: modal_analysis(bridge, 10, method), 5)))
+        rows.append((f"modal_analysis 2 x 18 m, 10 modes, {method}",
+                     _best(lambda: (clear_modal_memory(), modal_analysis(bridge, 10, method)), 5)))
+        rows.append((f"modal_analysis again, an equal bridge ({method}, memo)",
+                     _best(lambda: modal_analysis(bridge.with_(), 10, method), 5)))
         rows.append((f"mode shapes at 1001 points ({method})", _best(lambda: modes.shapes(x), 5)))
         rows.append((f"initial deflection, modal ({method})", _best(lambda: initial_deflection(bridge, x, modes), 5)))
     rows.append(("initial deflection, exact, 1001 points", _best(lambda: initial_deflection(bridge, x), 5)))
@@ -175,7 +178,12 @@ def sweep_section(n: int = 400, workers: int = 2) -> None:
     print(f"  {f'local Dask cluster, {workers} worker processes':<44} {t_par:8.2f} s  {n / t_par:8.1f} crossings/s"
           f"  ({t_serial / t_par:.2f}x; results identical: {same})")
     print(f"  {'cluster start (once per process)':<44} {t_start:8.2f} s")
-    print(f"  {'per-task overhead (1-point tasks, no work)':<44} {1e3 * per_task:8.2f} ms")
+    plan = chunk_plan(n, workers)
+    work = t_serial / n * min(plan)
+    print(f"  {'per-task overhead (1-point tasks, no work)':<44} {1e3 * per_task:8.2f} ms  "
+          f"({100 * per_task / work:.1f} % of the smallest task's work: {min(plan)} crossings, "
+          f"{1e3 * work:.0f} ms; {100 * per_task * len(plan) / t_serial:.1f} % of the sweep's; "
+          f"{len(plan)} tasks of {max(plan)}-{min(plan)} crossings)")
     print(f"  {'resume after an interruption at 50 %':<44} {t_resume:8.2f} s  "
           f"({len(resumed)} results; the first half read from the store)")
 
@@ -367,7 +375,7 @@ def reuse_section() -> None:
     car = half_car()
     _header("Reuse: chapter-3 half car at 30 m/s, coupled scheme; a run (best of 5) against the kernel inside it")
     print(f"  {'modes':<18} {'dt [s]':>7} {'Precomputation':>15} {'ModalBasis':>11} {'n_modes only':>13} "
-          f"{'kernel':>9} {'ModalBasis / kernel':>20}")
+          f"{'kernel':>9} {'ModalBasis / kernel':>20} {'n_modes only / kernel':>22}")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)
         for n_modes, method, dt in ((10, "ritz", 1e-4), (10, "ritz", 1e-5), (40, "fe", 1e-5)):
@@ -381,7 +389,11 @@ def reuse_section() -> None:
                     figures.append(_best(lambda: simulate(bridge, car, 30.0, dt=dt, **kw), 5))
                 kernel = min(kt)                         # the best kernel time among those runs
             print(f"  {f'{n_modes} {method}':<18} {dt:7.0e} {1e3 * figures[0]:12.1f} ms {1e3 * figures[1]:8.1f} ms "
-                  f"{1e3 * figures[2]:10.1f} ms {1e3 * kernel:6.1f} ms {figures[1] / kernel:19.2f}x")
+                  f"{1e3 * figures[2]:10.1f} ms {1e3 * kernel:6.1f} ms {figures[1] / kernel:19.2f}x "
+                  f"{figures[2] / kernel:21.2f}x")
+        print(f"  (goal: a run without a Precomputation within 1.5x of its kernel; tables beyond "
+              f"{KEEP_AXLE_BYTES / 2**20:.0f} MiB are evaluated in blocks of {AXLE_BLOCK_STEPS} steps)\n"
+              f"  [{machine()}]")
         clear_shared()
         dt, n_naive = 1e-5, 20000
         pre = Precomputation(modal_analysis(bridge, 10))
@@ -410,7 +422,7 @@ def reuse_section() -> None:
     print(f"  {'naive loop, numpy':<30} {1e6 * t_numpy:9.2f} us/step")
     print(f"  {'naive loop, compiled (numba)':<30} {1e6 * t_compiled:9.2f} us/step")
     print(f"  {'coupled kernel (whole run)':<30} {1e6 * t_kernel:9.3f} us/step   {t_numpy / t_kernel:6.0f}x the numpy "
-          f"loop, {t_compiled / t_kernel:5.1f}x the compiled one")
+          f"loop, {t_compiled / t_kernel:5.1f}x the compiled one (goal >= 6x)")
 
 
 def convoy_section() -> None:
@@ -429,7 +441,8 @@ def convoy_section() -> None:
         kernel = min(kt)
         per_step[n] = kernel / res.n_steps
         print(f"  {n:5d} {res.n_steps:7d} {1e3 * run:9.1f} {1e3 * kernel:12.1f} {1e6 * per_step[n]:21.3f}")
-    print(f"  growth of the kernel's cost per step from 10 to 20 axles: n^{np.log2(per_step[20] / per_step[10]):.2f}")
+    print(f"  growth of the kernel's cost per step from 10 to 20 axles: n^{np.log2(per_step[20] / per_step[10]):.2f}, "
+          f"from 5 to 20: n^{np.log(per_step[20] / per_step[5]) / np.log(4):.2f} (1 = linear)")
 
 
 def main() -> int:
@@ -455,8 +468,9 @@ def main() -> int:
         for scheme in ("coupled", "iterative"):
             for dt in (1e-3, 1e-4, 1e-5):
                 rep = 3 if dt < 1e-4 else 7
-                cold = _best(lambda: (clear_shared(), simulate(chapter3_bridge(settlement={0: 0.072}), car, 30.0,
-                                                               dt=dt, scheme=scheme)), rep)
+                cold = _best(lambda: (clear_shared(), clear_modal_memory(),
+                                      simulate(chapter3_bridge(settlement={0: 0.072}), car, 30.0, dt=dt,
+                                               scheme=scheme)), rep)
                 modes = Precomputation(modal_analysis(bridge, 10))   # tables reused, as in sweeps
                 simulate(bridge, car, 30.0, dt=dt, scheme=scheme, modes=modes)
                 warm = _best(lambda: simulate(bridge, car, 30.0, dt=dt, scheme=scheme, modes=modes), rep)

@@ -159,13 +159,31 @@ def interpolate(nodes: np.ndarray, dofs: np.ndarray, x: np.ndarray, derivative: 
     return np.einsum("kn,knf->fn", N, dofs[idx])
 
 
+#: Buckling loads computed in this process, keyed by what they depend on (:func:`buckling_load`).
+_BUCKLING: dict = {}
+BUCKLING_MEMO = 1024
+
+
 def buckling_load(bridge, n_el_per_span: int = 40) -> float:
     """Smallest positive compressive force that buckles the bridge (N).
 
     Solves ``K v = P K_G1 v`` on every segment and returns the smallest
     ``P``.  Checked against ``pi^2 EI / L^2`` for a simply supported span in
-    tests/test_fe.py.
+    tests/test_fe.py.  ``K`` and ``K_G1`` depend on the spans, ``EI`` and the
+    continuity only: the result is kept per ``(spans, EI, continuous,
+    n_el_per_span)`` (the last :data:`BUCKLING_MEMO`), so that building a
+    prestressed Bridge, which checks ``P < P_cr``, costs microseconds after the
+    first of its geometry (a drive-by cache key builds 16 of them).
     """
+    key = (tuple(bridge.spans), float(bridge.EI), bool(bridge.continuous), int(n_el_per_span))
+    if key not in _BUCKLING:
+        if len(_BUCKLING) >= BUCKLING_MEMO:
+            _BUCKLING.pop(next(iter(_BUCKLING)))
+        _BUCKLING[key] = _buckling_load(bridge, n_el_per_span)
+    return _BUCKLING[key]
+
+
+def _buckling_load(bridge, n_el_per_span: int) -> float:
     P_cr = np.inf
     for seg in bridge.segments:
         mesh = mesh_segment(bridge, seg, n_el_per_span)

@@ -131,14 +131,14 @@ def features(record, dt: float, band=(0.0, 8.5), n_bands: int | None = None, res
     else:
         edges = np.linspace(f_lo, f_hi, check_int("n_bands", n_bands, 1, 4096) + 1)
     which = np.searchsorted(edges, f, side="right") - 1
-    out = np.empty(n_bands)
-    for b in range(n_bands):
-        sel = which == b
-        if not np.any(sel):
-            raise ValueError(f"band {edges[b]:.3g}-{edges[b + 1]:.3g} Hz holds no spectral line: the record "
-                             f"({a.size * dt:.3g} s) resolves {1 / (a.size * dt):.3g} Hz; use fewer bands")
-        out[b] = np.log(np.mean(spec[sel] ** 2) + 1e-300)
-    return out
+    inside = (which >= 0) & (which < n_bands)
+    count = np.bincount(which[inside], minlength=n_bands)
+    if not np.all(count):
+        b = int(np.argmin(count))
+        raise ValueError(f"band {edges[b]:.3g}-{edges[b + 1]:.3g} Hz holds no spectral line: the record "
+                         f"({a.size * dt:.3g} s) resolves {1 / (a.size * dt):.3g} Hz; use fewer bands")
+    power = np.bincount(which[inside], weights=spec[inside] ** 2, minlength=n_bands) / count   # band means
+    return np.log(power + 1e-300)
 
 
 @dataclass(frozen=True)

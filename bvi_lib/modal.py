@@ -240,6 +240,17 @@ def _fe_segment(bridge, seg, n_modes, n_el) -> _SegmentModes:
     return _SegmentModes(seg.x0, seg.x1, w2, evaluate, (xq, wq))
 
 
+#: Modal bases computed in this process, keyed by ``repr(bridge)`` (a frozen value object: equal
+#: parameters, equal repr, equal modes) and the basis settings; the last :data:`MODAL_MEMO`.
+_BASES: dict = {}
+MODAL_MEMO = 32
+
+
+def clear_memory() -> None:
+    """Forget the modal bases kept by :func:`modal_analysis` (the next call recomputes)."""
+    _BASES.clear()
+
+
 def modal_analysis(bridge, n_modes: int = 10, method: str = "ritz",
                    n_functions: int | None = None, n_elements: int | None = None) -> ModalBasis:
     """Natural frequencies and mass-normalised mode shapes of `bridge`.
@@ -263,10 +274,25 @@ def modal_analysis(bridge, n_modes: int = 10, method: str = "ritz",
     Returns
     -------
     ModalBasis
+        The same object for a bridge of equal parameters and equal settings, while it is
+        among the last :data:`MODAL_MEMO` computed (a basis is never changed after it is
+        made; its ``omega`` is read-only): the FE analysis costs 14-30 ms per call.
     """
     check_instance("bridge", bridge, Bridge, "(bvi_lib.Bridge)")
     n_modes = check_int("n_modes", n_modes, 1, 400)
     check_choice("method", method, ("ritz", "fe"))
+    key = (repr(bridge), n_modes, method, n_functions, n_elements)
+    basis = _BASES.get(key)
+    if basis is None:
+        basis = _modal_analysis(bridge, n_modes, method, n_functions, n_elements)
+        basis.omega.flags.writeable = False
+        if len(_BASES) >= MODAL_MEMO:
+            _BASES.pop(next(iter(_BASES)))
+        _BASES[key] = basis
+    return basis
+
+
+def _modal_analysis(bridge, n_modes, method, n_functions, n_elements) -> ModalBasis:
     if method == "ritz":
         if n_elements is not None:
             raise ValueError(f"n_elements = {n_elements!r} sizes the 'fe' basis; for method='ritz' give n_functions")

@@ -31,7 +31,9 @@ Kernel arguments come in groups (tuples of arrays): ``bridge = (omega2,
 cb)`` the modal stiffness and damping diagonals, ``vehicle = (Mv, Cv, Kv,
 A, kc, cc, Ws)``, ``axles = (phi, dphi, u0, du0)``, the speed ``v``, the
 Newmark constants ``k``, ``state0 = (X0, Xd0, Xdd0)`` and the histories
-``out = (q, qd, qdd, Z, Zd, Zdd, F)`` that the kernel fills.
+``out = (q, qd, qdd, Z, Zd, Zdd, F)`` that the kernel fills; the coupled
+kernel :func:`run_convoy` also takes ``blocks``, which DOFs and axles belong
+to which vehicle (the vehicles are solved block by block).
 
 Speed: every helper of the kernels is compiled with ``inline="always"``.
 numba does not let LLVM inline calls between compiled functions (each call

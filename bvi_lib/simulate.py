@@ -30,7 +30,10 @@ grids (1 cm; with roughness, 1/20 of the profile's shortest wavelength)
 and interpolated with cubic Hermite splines from their values and slopes at
 the axle positions of every step (error ~ (h k)^4 / 384: below 1e-8 relative
 for the tenth mode of an 18 m span); the time loop itself is compiled
-(:mod:`bvi_lib.newmark`).
+(:mod:`bvi_lib.newmark`).  A run whose mode table under the axles would exceed
+:data:`~bvi_lib.precompute.KEEP_AXLE_BYTES` (40 modes at dt = 1e-5: 174 MB) is
+stepped in blocks of :data:`~bvi_lib.precompute.AXLE_BLOCK_STEPS` steps, each
+block's table evaluated just before it is used (the same bits, :func:`run_kernel`).
 
 Units: SI; displacements upward positive; contact forces on the bridge,
 upward positive (so a loaded tire gives a negative force, as in Table 3.2).

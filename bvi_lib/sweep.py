@@ -19,7 +19,7 @@ What makes a sweep trustworthy
   chunking or the order in which chunks finish.  Studies whose random input
   is an explicit integer road seed in the grid are deterministic already.
 - **Chunked.**  Points are sent in contiguous chunks (default
-  :func:`chunk_size`: about 8 chunks per worker) so that Dask's per-task
+  :func:`chunk_plan`: about 8 chunks per worker, smaller ones at the end) so that Dask's per-task
   overhead (a few ms, ``python3 -m bvi_lib bench``) stays small against a
   10 ms crossing, while leaving enough chunks to balance the load.  The
   function (with everything it closes over: modal tables, bridges) is sent
@@ -115,6 +115,30 @@ def chunk_size(n_points: int, n_workers: int) -> int:
     each, against a per-task overhead of a few ms) and 16 tasks.
     """
     return max(1, math.ceil(n_points / (CHUNKS_PER_WORKER * max(1, n_workers))))
+
+
+def chunk_plan(n_points: int, n_workers: int, size: int | None = None) -> list:
+    """Points per task, in submission order, summing to `n_points`.
+
+    A given `size` gives equal chunks of `size`.  Otherwise the chunks are *guided*:
+    :func:`chunk_size` points while plenty are left, then ``ceil(left / (2 n_workers))``
+    down to a quarter of that size, so that the workers finish together: with equal
+    chunks the last chunk alone (1/16 of a 400-crossing sweep on 2 workers) could leave
+    one worker idle for a sixteenth of the run, which bounded the speed-up at about
+    1.8x.  The smallest chunks, a quarter of the first, keep the per-task overhead small
+    against their work (``python3 -m bvi_lib bench`` prints both).  Results never depend
+    on the chunking (module docstring).
+    """
+    if size is not None:
+        return [min(size, n_points - s) for s in range(0, n_points, size)]
+    base = chunk_size(n_points, n_workers)
+    tail = max(1, math.ceil(base / 4))
+    plan, left = [], n_points
+    while left > 0:
+        s = min(base, max(tail, math.ceil(left / (2 * max(1, n_workers)))), left)
+        plan.append(s)
+        left -= s
+    return plan
 
 
 def point_seed(root: np.random.SeedSequence, i: int) -> np.random.SeedSequence:
@@ -461,7 +485,7 @@ def _execute_dask(dask, func, pick, todo, finish, chunk, retries, timeout, desc,
 
     from distributed import wait
     n_workers = max(1, len(dask.scheduler_info(n_workers=-1).get("workers", {})))
-    size = chunk or chunk_size(len(todo), n_workers)
+    plan = chunk_plan(len(todo), n_workers, chunk)
     shared = [None]
 
     def submit(idx):
@@ -470,8 +494,10 @@ def _execute_dask(dask, func, pick, todo, finish, chunk, retries, timeout, desc,
         return dask.submit(run_points, shared[0], *pick(idx), retries, pure=False, retries=1)
 
     futures, resubmitted = {}, set()
-    for s in range(0, len(todo), size):
+    s = 0
+    for size in plan:
         idx = todo[s:s + size]
+        s += size
         futures[submit(idx)] = idx
     pending = set(futures)
     try:

@@ -65,3 +65,17 @@ def test_buckling_load_unequal_spans_between_bounds():
     b = bvi.Bridge(spans=[10.0, 20.0], EI=1e9, m=1000.0)
     lo, hi = np.pi**2 * 1e9 / 20.0**2, np.pi**2 * 1e9 / (0.6992 * 20.0) ** 2
     assert lo < b.buckling_load < hi
+
+
+def test_buckling_load_memo_depends_on_geometry_and_rigidity_only():
+    """fe.buckling_load is kept per (spans, EI, continuity, elements): the mass does not enter
+    K v = P K_G1 v, EI scales P_cr linearly, and the value is pi^2 EI / L^2 of a simply supported
+    span whether computed or remembered."""
+    base = dict(spans=[20.0], EI=1e9, m=1000.0)
+    P = bvi.Bridge(**base).buckling_load
+    np.testing.assert_allclose(P, np.pi**2 * 1e9 / 20.0**2, rtol=1e-6)
+    assert bvi.Bridge(**dict(base, m=5000.0)).buckling_load == P
+    np.testing.assert_allclose(bvi.Bridge(**dict(base, EI=3e9)).buckling_load, 3 * P, rtol=1e-9)
+    simple = bvi.Bridge(spans=[20.0, 30.0], EI=1e9, m=1000.0, continuous=False).buckling_load
+    np.testing.assert_allclose(simple, np.pi**2 * 1e9 / 30.0**2, rtol=1e-6)          # the longer span
+    assert bvi.Bridge(spans=[20.0, 30.0], EI=1e9, m=1000.0).buckling_load > 1.05 * simple  # the short span restrains

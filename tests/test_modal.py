@@ -87,3 +87,25 @@ def test_basis_size_is_named_by_method(table21_two_span):
     assert (r.n_functions, r.n_elements) == (20, None)
     assert (f.n_functions, f.n_elements) == (None, fe.DEFAULT_ELEMENTS_PER_SPAN) and f2.n_elements == 2 * fe.DEFAULT_ELEMENTS_PER_SPAN
     np.testing.assert_allclose(f2.frequencies_hz, f.frequencies_hz, rtol=1e-6)
+
+
+def test_modal_analysis_memo_is_keyed_on_every_parameter():
+    """modal_analysis keeps its last bases by repr(bridge) and the basis settings: an equal bridge
+    (built anew) gets the same object, with read-only frequencies; a bridge differing in any parameter
+    that changes the modes, or other settings, gets its own, whose frequencies follow the closed form
+    omega ~ sqrt(EI / m) of a beam without axial force (4x EI: 2x omega)."""
+    from bvi_lib import modal
+    make = lambda **kw: bvi.Bridge(**dict(dict(spans=[20.0], EI=1e9, m=1000.0), **kw))  # noqa: E731
+    modal.clear_memory()
+    a = bvi.modal_analysis(make(), 4, "fe")
+    assert bvi.modal_analysis(make(), 4, "fe") is a and not a.omega.flags.writeable
+    stiffer = bvi.modal_analysis(make(EI=4e9), 4, "fe")
+    np.testing.assert_allclose(stiffer.omega, 2 * a.omega, rtol=1e-9)
+    heavier = bvi.modal_analysis(make(m=4000.0), 4, "fe")
+    np.testing.assert_allclose(heavier.omega, a.omega / 2, rtol=1e-9)
+    pressed = bvi.modal_analysis(make(prestress=bvi.Prestress(P=1e6)), 4, "fe")
+    assert np.all(pressed.omega < a.omega)
+    assert bvi.modal_analysis(make(), 3, "fe") is not a and bvi.modal_analysis(make(), 4, "ritz") is not a
+    assert bvi.modal_analysis(make(), 4, "fe", n_elements=20) is not a
+    modal.clear_memory()
+    assert bvi.modal_analysis(make(), 4, "fe") is not a
