@@ -122,7 +122,7 @@ def chunk_plan(n_points: int, n_workers: int, size: int | None = None) -> list:
 
     A given `size` gives equal chunks of `size`.  Otherwise the chunks are *guided*:
     :func:`chunk_size` points while plenty are left, then ``ceil(left / (2 n_workers))``
-    down to a quarter of that size, so that the workers finish together: with equal
+    down to a quarter of that size (the remainder joins the last chunk), so that the workers finish together: with equal
     chunks the last chunk alone (1/16 of a 400-crossing sweep on 2 workers) could leave
     one worker idle for a sixteenth of the run, which bounded the speed-up at about
     1.8x.  The smallest chunks, a quarter of the first, keep the per-task overhead small
@@ -136,6 +136,8 @@ def chunk_plan(n_points: int, n_workers: int, size: int | None = None) -> list:
     plan, left = [], n_points
     while left > 0:
         s = min(base, max(tail, math.ceil(left / (2 * max(1, n_workers)))), left)
+        if left - s < tail:
+            s = left                          # no remainder smaller than the smallest chunk
         plan.append(s)
         left -= s
     return plan

@@ -459,12 +459,13 @@ def test_bad_quiet_setting_names_the_variable(monkeypatch):
 def test_chunk_plan_is_guided_and_covers_every_point_once():
     """sweep.chunk_plan: equal chunks of an explicit size; otherwise chunk_size() while plenty are
     left, then smaller chunks (never below a quarter of the first) so the workers finish together --
-    hand-computed for 400 points on 2 workers (chunk_size 25; the tail 19, 14, 11, 8, 7, 7, 7, 2)."""
+    hand-computed for 400 points on 2 workers (chunk_size 25; the tail 19, 14, 11, 8, 7, 7 and the
+    last 9 = 7 + the remainder 2, which alone would be a chunk below a quarter of the first)."""
     from bvi_lib.sweep import chunk_plan, chunk_size
     assert chunk_plan(10, 2, 4) == [4, 4, 2]
-    plan = chunk_plan(400, 2)
-    assert plan == [25] * 13 + [19, 14, 11, 8, 7, 7, 7, 2]
+    assert chunk_plan(400, 2) == [25] * 13 + [19, 14, 11, 8, 7, 7, 9]
     for n, w in ((1, 1), (7, 3), (1500, 2), (401, 4)):
         plan = chunk_plan(n, w)
-        assert sum(plan) == n and plan[0] == min(chunk_size(n, w), n)
-        assert all(a >= b for a, b in zip(plan[:-1], plan[1:]))
+        first = min(chunk_size(n, w), n)
+        assert sum(plan) == n and plan[0] == first and min(plan) >= -(-first // 4)
+        assert all(a >= b for a, b in zip(plan[:-2], plan[1:-1]))
