@@ -57,6 +57,13 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from PIL import Image as PILImage
 
+#: Width of one control (label, slider track and readout).
+CONTROL_WIDTH = "28em"
+#: The status line's text before the first move: it holds the line's height from the start, so the
+#: figure does not jump when the first "redrawn in ..." appears.
+STATUS_IDLE = ("<span style='color:#888; font-size:85%'>move a control: the figure redraws when you "
+               "release it, the previous state faint</span>")
+
 #: Environment variable choosing how :meth:`Panel.show` renders: ``live``
 #: (default: ipywidgets) or ``static`` (a PNG of the default state).
 PANELS_ENV = "BVI_PANELS"
@@ -90,6 +97,8 @@ class Control:
         The choices (``choice``).
     fmt : str
         Readout format of a slider (e.g. ``".3f"``).
+    help : str
+        What the control sets, in words (shown as its tooltip and in the panel's table of controls).
     """
 
     name: str
@@ -101,6 +110,7 @@ class Control:
     step: float = 0.0
     options: tuple = ()
     fmt: str = ""
+    help: str = ""
 
     def __post_init__(self):
         if self.kind not in ("slider", "log", "choice"):
@@ -118,19 +128,19 @@ class Control:
                 raise ValueError(f"control {self.name!r}: a log slider needs lo > 0, got {self.lo!r}")
 
     @classmethod
-    def slider(cls, name, label, default, lo, hi, step, fmt="") -> "Control":
+    def slider(cls, name, label, default, lo, hi, step, fmt="", help="") -> "Control":
         """Linear slider; integer-valued when default, lo, hi and step are ints."""
-        return cls(name, label, default, "slider", lo, hi, step, fmt=fmt)
+        return cls(name, label, default, "slider", lo, hi, step, fmt=fmt, help=help)
 
     @classmethod
-    def log(cls, name, label, default, lo, hi, decades_step=0.05, fmt=".3g") -> "Control":
+    def log(cls, name, label, default, lo, hi, decades_step=0.05, fmt=".3g", help="") -> "Control":
         """Logarithmic slider from `lo` to `hi` (values, > 0), stepped in decades."""
-        return cls(name, label, default, "log", lo, hi, decades_step, fmt=fmt)
+        return cls(name, label, default, "log", lo, hi, decades_step, fmt=fmt, help=help)
 
     @classmethod
-    def choice(cls, name, label, default, options) -> "Control":
+    def choice(cls, name, label, default, options, help="") -> "Control":
         """Drop-down list of `options`."""
-        return cls(name, label, default, "choice", options=tuple(options))
+        return cls(name, label, default, "choice", options=tuple(options), help=help)
 
     @property
     def is_int(self) -> bool:
@@ -151,18 +161,24 @@ class Control:
         return self.options if self.kind == "choice" else (self.lo, self.hi)
 
     def widget(self):
-        """The ipywidgets control (``continuous_update=False``: redraw on release)."""
+        """The ipywidgets control (``continuous_update=False``: redraw on release).
+
+        :data:`CONTROL_WIDTH` wide (the slider track about 250 px, not ipywidgets' ~110 px in a
+        two-column box), its :attr:`help` as tooltip.
+        """
         style = {"description_width": "7em"}
+        common = {"description": self.label, "style": style, "tooltip": self.help or None,
+                  "layout": w.Layout(width=CONTROL_WIDTH)}
         if self.kind == "choice":
-            return w.Dropdown(options=list(self.options), value=self.default, description=self.label, style=style)
+            return w.Dropdown(options=list(self.options), value=self.default, **common)
         if self.kind == "log":
             return w.FloatLogSlider(value=self.default, base=10, min=math.log10(self.lo), max=math.log10(self.hi),
-                                    step=self.step, description=self.label, readout_format=self.fmt or ".3g",
-                                    continuous_update=False, style=style)
+                                    step=self.step, readout_format=self.fmt or ".3g",
+                                    continuous_update=False, **common)
         cls = w.IntSlider if self.is_int else w.FloatSlider
         kw = {"readout_format": self.fmt} if self.fmt else {}
-        return cls(value=self.default, min=self.lo, max=self.hi, step=self.step, description=self.label,
-                   continuous_update=False, style=style, **kw)
+        return cls(value=self.default, min=self.lo, max=self.hi, step=self.step,
+                   continuous_update=False, **common, **kw)
 
 
 class View:
@@ -339,7 +355,7 @@ class Panel:
             out += list(ax.lines) + list(ax.collections) + [ax.title]
             if ax.get_legend() is not None:
                 out.append(ax.get_legend())
-        return out
+        return out + list(self._fig.legends)
 
     def _blit(self, relayout: bool) -> bytes:
         fig, canvas = self._fig, self._fig.canvas
@@ -364,7 +380,7 @@ class Panel:
             png = self.render()                       # at top level: an error fails the cell
             width = int(round(self.view.figsize[0] * self.dpi))            # shown at its own size, never upscaled
             self._image = w.Image(value=png, format="png", width=str(width), layout=w.Layout(max_width="100%"))
-            self._status = w.HTML(value="")
+            self._status = w.HTML(value=STATUS_IDLE, layout=w.Layout(min_height="1.8em"))
             self._widgets = {c.name: c.widget() for c in self.controls}
             for wid in self._widgets.values():
                 wid.observe(self._on_change, names="value")
@@ -409,7 +425,7 @@ class Panel:
             self._error = ""
             self.last_redraw_s = time.perf_counter() - t0
             self._status.value = (f"<span style='color:#888; font-size:85%'>redrawn in "
-                                  f"{1e3 * self.last_redraw_s:.0f} ms (previous state faint)</span>")
+                                  f"{1e3 * self.last_redraw_s:.0f} ms (previous state faint where it compares)</span>")
 
     def show(self, live: bool | None = None):
         """Display the panel: live widgets, or (headless) a static PNG of the default state.
@@ -423,10 +439,19 @@ class Panel:
             live = live_default()
         if live:
             display(self.widget())
+            display(Markdown(self.controls_table()))
         else:
             display(Image(data=self.png()))
-            display(Markdown("*Static view of the default state (headless run); open the notebook in "
-                             "JupyterLab or Voilà to move the controls.*"))
+            display(Markdown("*Static view of the default state; open the notebook in "
+                             "JupyterLab or Voilà to move the controls.*\n\n" + self.controls_table()))
+
+    def controls_table(self) -> str:
+        """A Markdown table of the controls: label, what it sets, range."""
+        rows = ["| control | what it sets | default (range) |", "|---|---|---|"]
+        for c in self.controls:
+            rng = c.describe()[len(c.label):].strip()
+            rows.append(f"| {c.label} | {c.help or '-'} | {rng} |")
+        return "\n".join(rows)
 
 
 def _png(fig, dpi) -> bytes:

@@ -36,7 +36,7 @@ def warm(cache_dir, n_sims: int = 100) -> int:
 
 
 class _PosteriorView(View):
-    figsize = (11.0, 3.6)
+    figsize = (11.0, 4.3)
 
     def setup(self, fig):
         self.axes = fig.subplots(1, 2, sharey=True)
@@ -62,7 +62,7 @@ class _PosteriorView(View):
                 dens.append(post.density)
             self.lines[(d, "truth")].set_xdata([values["level"]] * 2)
             ax.set_title(f"passes on the {d} bridge", fontsize=10)
-            ax.legend(fontsize=7, loc="upper left")
+            ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2, frameon=False)   # off the data
         steady_ylim(self.axes[0], *dens, fill=0.25)
         n = int(values["passes"])
         self.axes[0].figure.suptitle(f"{n} pass{'es' if n > 1 else ''} at {values['speed']:g} m/s, class {values['road_class']} road, "
@@ -86,8 +86,10 @@ def identification_panel(cache_dir=None, n_sims: int = 100) -> Panel:
         return out
 
     return Panel(compute, _PosteriorView(), [
-        Control.slider("level", "true level %", 70, 0, 140, 10),
-        Control.choice("passes", "passes", 10, list(PASSES)),
-        Control.choice("speed", "speed m/s", 10.0, list(SPEEDS)),
-        Control.choice("road_class", "road", "A", list(CLASSES)),
+        Control.slider("level", "true level %", 70, 0, 140, 10,
+                       help="the prestress level of the simulated bridge, in % of the practical prestress (8.0e6 N)"),
+        Control.choice("passes", "passes", 10, list(PASSES), help="number of passes of the car the estimate uses"),
+        Control.choice("speed", "speed m/s", 10.0, list(SPEEDS), help="speed of every pass"),
+        Control.choice("road_class", "road", "A", list(CLASSES),
+                       help="ISO 8608 roughness class of the roads the passes ride (A the smoothest)"),
     ], name="drive_by")

@@ -18,7 +18,11 @@ at 610 Hz, steps at 1/(10 f_10) = 1.6e-4 s: never fewer than 10 steps per
 period of the highest mode, where the solver's coarse-step warning starts);
 the plotted responses differ from the chapter's own step by less than 1 % of
 their peak (tests/test_panels.py).  x axes run over the front-axle position divided by
-the bridge length, so they do not move with the speed.
+the bridge length, so they do not move with the speed.  The previous state is drawn
+faintly only where it compares: not after a change of the number of spans (its x/L
+belongs to another length).  Legends sit below the axes, off the data.  The
+Chapter 4 spectra are drawn as their frequency bins (markers at the bin centres,
+steps between): one crossing of length L at speed v resolves Δf = v/L only.
 
 Units SI, displacement upward positive, tire forces on the bridge upward
 positive (negative under load), as everywhere in :mod:`bvi_lib`.
@@ -42,6 +46,10 @@ PANEL_DT = 2e-4
 #: Points per plotted curve at most (decimation of the histories).
 MAX_POINTS = 1500
 GHOST = {"color": "0.55", "lw": 1.0, "alpha": 0.55}
+ROAD_HELP = ("road surface: S = smooth (no roughness), A, B, C = ISO 8608 roughness classes, A the smoothest "
+             "(a user's roads by their names)")
+SEED_HELP = "seed of the random ISO road: each seed is another road of the same class (no effect on S)"
+
 
 
 def _road(road_class: str, length: float, seed: int, roads=None):
@@ -104,8 +112,16 @@ def _ch2_label(values) -> str:
     return f"{p}, {values['speed']:g} m/s, {int(values['n_spans'])} span(s)"
 
 
+def _legend_below(fig, ax, ncol=3):
+    """One figure legend of `ax`'s curves below the axes (redrawn per move), off the data."""
+    for old in list(fig.legends):
+        old.remove()
+    handles, labels = ax.get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncol=ncol, fontsize=8, frameon=False)
+
+
 class _Chapter2View(View):
-    figsize = (11.0, 3.4)
+    figsize = (11.0, 3.9)
 
     def setup(self, fig):
         self.axes = fig.subplots(1, 2)
@@ -119,6 +135,8 @@ class _Chapter2View(View):
             ax.grid(True)
 
     def update(self, data, values, previous):
+        if previous is not None and int(previous[1]["n_spans"]) != int(values["n_spans"]):
+            previous = None                    # x/L of another bridge length: no comparison to draw
         for k, (ref_y, y) in enumerate((("ref_a", "a"), ("ref_w", "w"))):
             self.ref[k].set_data(data["ref_xi"], data[ref_y])
             self.cur[k].set_data(data["xi"], data[y])
@@ -126,9 +144,12 @@ class _Chapter2View(View):
             if previous is not None:
                 self.prev[k].set_data(previous[0]["xi"], previous[0][y])
                 self.prev[k].set_label("previous: " + _ch2_label(previous[1]))
+            else:
+                self.prev[k].set_data([], [])
+                self.prev[k].set_label("_previous")
             steady_ylim(self.axes[k], data[y], data[ref_y], *(() if previous is None else (previous[0][y],)))
             self.axes[k].set_xlim(0.0, data["xi_end"])                # fixed per number of spans
-            self.axes[k].legend(fontsize=8, loc="lower left")
+        _legend_below(self.axes[0].figure, self.axes[0])
         self.axes[0].set_title(f"vehicle at {values['speed']:g} m/s", fontsize=10)
         self.axes[1].set_title(f"{int(values['n_spans'])} span(s) of 18 m", fontsize=10)
 
@@ -166,10 +187,14 @@ def chapter2_panel(dt: float = PANEL_DT, n_modes: int = 10, method: str = "ritz"
         return {"xi": xi, "a": a, "w": w, "ref_xi": rxi, "ref_a": ra, "ref_w": rw, "xi_end": xi_end}
 
     every = [
-        Control.slider("prestress", "prestress %", 100, 0, 140, 10),
-        Control.slider("eccentricity", "eccentr. %", 100, 0, 200, 10),
-        Control.slider("speed", "speed m/s", 20.0, 5.0, 40.0, 5.0),
-        Control.slider("n_spans", "spans", 2, 1, 3, 1),
+        Control.slider("prestress", "prestress %", 100, 0, 140, 10,
+                       help="prestress force P in % of the practical prestress of Table 2.1 (P = 3113 kN), "
+                            "at the eccentricity set below"),
+        Control.slider("eccentricity", "eccentr. %", 100, 0, 200, 10,
+                       help="eccentricity e of the tendon in % of the practical one (e = Mo / P = 0.340 m); "
+                            "the end moment is Mo = P e"),
+        Control.slider("speed", "speed m/s", 20.0, 5.0, 40.0, 5.0, help="speed of the half car"),
+        Control.slider("n_spans", "spans", 2, 1, 3, 1, help="number of continuous 18 m spans"),
     ]
     names = [c.name for c in every] if controls is None else list(controls)
     unknown = set(names) - {c.name for c in every}
@@ -191,7 +216,7 @@ def _ch3_label(values) -> str:
 
 
 class _Chapter3View(View):
-    figsize = (12.5, 3.3)
+    figsize = (12.5, 3.8)
 
     def __init__(self, wheelbase: float):
         self.wheelbase = float(wheelbase)
@@ -227,7 +252,7 @@ class _Chapter3View(View):
                 self.prev[k].set_data(px, py)
                 self.prev[k].set_label("previous: " + _ch3_label(previous[1]))
             steady_ylim(self.axes[k], y, y0, *(() if previous is None else (py,)))
-            self.axes[k].legend(fontsize=8, loc="lower left")
+        _legend_below(self.axes[0].figure, self.axes[0])
         road = _road_label(values)
         self.axes[0].set_title(f"{values['v']:g} m/s, {road}", fontsize=10)
 
@@ -252,11 +277,13 @@ def chapter3_panel(dt: float = PANEL_DT, car=None, roads=None) -> Panel:
         return r, reference(float(v), road_class, seed)
 
     return Panel(compute, _Chapter3View((car or thesis.half_car()).s1 + (car or thesis.half_car()).s2), [
-        Control.choice("settlement_case", "settled", "Left", ["Left", "Center"]),
-        Control.slider("magnitude", "settl. m", 0.072, 0.0, 0.072, 0.006, fmt=".3f"),
-        Control.slider("v", "speed m/s", 30.0, 10.0, 40.0, 5.0),
-        Control.choice("road_class", "road", "S", ["S", "A", "B", "C", *roads]),
-        Control.slider("seed", "seed", 1, 0, 99, 1),
+        Control.choice("settlement_case", "settled", "Left", ["Left", "Center"],
+                       help="which support settles: Left = the left end support, Center = the centre support"),
+        Control.slider("magnitude", "settl. m", 0.072, 0.0, 0.072, 0.006, fmt=".3f",
+                       help="settlement of that support, metres downward (0.072 m = 0.2 % of the 36 m length)"),
+        Control.slider("v", "speed m/s", 30.0, 10.0, 40.0, 5.0, help="speed of the half car"),
+        Control.choice("road_class", "road", "S", ["S", "A", "B", "C", *roads], help=ROAD_HELP),
+        Control.slider("seed", "seed", 1, 0, 99, 1, help=SEED_HELP),
     ], inactive=_seed_inactive, name="chapter3")
 
 
@@ -270,10 +297,11 @@ class _Chapter4View(View):
 
     def setup(self, fig):
         self.ax = fig.subplots()
-        self.fixed = {lv: self.ax.plot([], [], color=f"C{i}", lw=1.2, label=f"P - {lv}%")[0]
+        bins = {"drawstyle": "steps-mid", "marker": "o", "ms": 3.5}           # bins, not joined points
+        self.fixed = {lv: self.ax.plot([], [], color=f"C{i}", lw=1.2, label=f"P - {lv}%", **bins)[0]
                       for i, lv in enumerate(self.levels)}
-        self.prev = self.ax.plot([], [], ls="--", label="_previous", **GHOST)[0]
-        self.chosen = self.ax.plot([], [], "k-", lw=2.4)[0]
+        self.prev = self.ax.plot([], [], ls="--", label="_previous", **bins, **GHOST)[0]
+        self.chosen = self.ax.plot([], [], "k-", lw=2.4, **bins)[0]
         self.ax.set(xlabel="frequency [Hz]", ylabel="amplitude [m/s$^2$]")
         self.ax.grid(True)
 
@@ -299,8 +327,10 @@ class _Chapter4View(View):
             shown.append(pA[pf <= fmax])
         steady_ylim(self.ax, *shown)
         road = _road_label(values)
-        self.ax.set_title(f"quarter car {values['mass']:.0f} kg, {values['freq']:.2f} Hz at {values['v']:g} m/s, {road}",
-                          fontsize=10)
+        f = data[level][0]
+        df = float(f[1] - f[0]) if f.size > 1 else float("nan")
+        self.ax.set_title(f"quarter car {values['mass']:.0f} kg, {values['freq']:.2f} Hz at {values['v']:g} m/s, {road}; "
+                          f"bins of \u0394f = v/L = {df:.2f} Hz", fontsize=10)
         self.ax.legend(fontsize=8, loc="upper right")
 
 
@@ -324,10 +354,15 @@ def chapter4_panel(dt: float = PANEL_DT, n_modes: int = 10, levels=thesis.CH4_LE
         return {lv: spectrum(lv, float(v), float(mass), float(freq), road_class, seed) for lv in wanted}
 
     return Panel(compute, _Chapter4View(levels), [
-        Control.slider("level", "prestress %", 100, 0, 140, 10),
-        Control.slider("v", "speed m/s", 10.0, 5.0, 40.0, 5.0),
-        Control.log("mass", "m_v kg", 1000.0, 100.0, 10000.0, 0.25, fmt=".0f"),
-        Control.log("freq", "f_v Hz", 0.32, 0.1, 10 ** 1.1, 0.05, fmt=".2f"),
-        Control.choice("road_class", "road", "A", ["S", "A", "B", "C", *roads]),
-        Control.slider("seed", "seed", 1, 0, 99, 1),
+        Control.slider("level", "prestress %", 100, 0, 140, 10,
+                       help="prestress level: the force in % of the practical prestress of the Section 4.4.2 "
+                            "bridge (8.0e6 N); it also sets the effective rigidity of Eq. (4.17)"),
+        Control.slider("v", "speed m/s", 10.0, 5.0, 40.0, 5.0, help="speed of the quarter car"),
+        Control.log("mass", "m_v kg", 1000.0, 100.0, 10000.0, 0.25, fmt=".0f",
+                    help="m_v: mass of the quarter car (Table 4.2), in kg"),
+        Control.log("freq", "f_v Hz", 0.32, 0.1, 10 ** 1.1, 0.05, fmt=".2f",
+                    help="f_v: natural frequency of the quarter car, sqrt(k_v / m_v) / (2 pi), in Hz "
+                         "(its spring k_v follows from m_v and f_v)"),
+        Control.choice("road_class", "road", "A", ["S", "A", "B", "C", *roads], help=ROAD_HELP),
+        Control.slider("seed", "seed", 1, 0, 99, 1, help=SEED_HELP),
     ], inactive=_seed_inactive, name="chapter4")
