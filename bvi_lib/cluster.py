@@ -40,7 +40,8 @@ Every wait is bounded: connecting or starting a cluster fails after
 ``BVI_DASK_TIMEOUT`` s (default 60) with a message naming the address.
 Workers load the compiled kernels from numba's on-disk cache
 (``cache=True``) and are warmed once when the cluster starts, so no task
-pays the JIT.  The dashboard link is printed (stderr) when a cluster is
+pays the JIT.  The dashboard link is printed (stdout in a Jupyter kernel, else stderr:
+:func:`notice_stream`) when a cluster is
 started or connected, unless ``BVI_QUIET`` is set.
 """
 from __future__ import annotations
@@ -136,9 +137,15 @@ def on_worker() -> bool:
         return False
 
 
+def notice_stream():
+    """Where progress bars and cluster notes go: stdout inside a Jupyter kernel (its stderr shows as a
+    pink box, which reads as an error to a student), stderr elsewhere (a terminal, a log)."""
+    return sys.stdout if "ipykernel" in sys.modules else sys.stderr
+
+
 def _say(msg: str) -> None:
     if not quiet():
-        print(msg, file=sys.stderr, flush=True)
+        print(msg, file=notice_stream(), flush=True)
 
 
 def warm_worker() -> bool:

@@ -62,7 +62,8 @@ so a planted file stays available as evidence.
   ``TimeoutError`` saying how many points are left; finished chunks stay
   stored.  (Serially there is no wait: the points run in this process.)
 
-A text progress bar (tqdm, on stderr) is shown in interactive use; it is
+A text progress bar (tqdm; on stdout in a Jupyter kernel, on stderr elsewhere:
+:func:`bvi_lib.cluster.notice_stream`) is shown in interactive use; it is
 suppressed when ``BVI_QUIET`` is 1 (:func:`bvi_lib.cluster.quiet`; ``python3 -m bvi_lib reproduce`` and
 the test session set it), so papermill and nbval runs stay quiet.  It is
 never a widget: a widget progress bar would leave widget views in a saved
@@ -75,7 +76,6 @@ import itertools
 import json
 import math
 import os
-import sys
 import time
 import traceback
 import warnings
@@ -387,7 +387,7 @@ def sweep(func, grid: dict, progress: bool | None = None, desc: str = "", *, see
     done = chunks.load() if chunks is not None else {}
     todo = [i for i in range(len(params)) if i not in done]
     show = (not cluster.quiet()) if progress is None else progress
-    bar = tqdm(total=len(params), initial=len(done), desc=desc or "sweep", leave=False, file=sys.stderr,
+    bar = tqdm(total=len(params), initial=len(done), desc=desc or "sweep", leave=False, file=cluster.notice_stream(),
                disable=not show)
     failures = {}
     try:

@@ -362,3 +362,15 @@ def test_a_closure_over_the_package_pickles_for_the_workers():
     f = lambda: bvi.simulate  # noqa: E731
     assert pickle.loads(cloudpickle.dumps(f))() is bvi.simulate
     assert pickle.loads(pickle.dumps(bvi)) is bvi
+
+
+def test_progress_goes_to_stdout_in_a_jupyter_kernel(monkeypatch):
+    """Inside a Jupyter kernel (ipykernel imported) progress bars and cluster notes go to stdout, whose
+    output is not drawn as a pink error box; elsewhere to stderr (a terminal, a log)."""
+    import sys
+
+    from bvi_lib import cluster
+    monkeypatch.delitem(sys.modules, "ipykernel", raising=False)
+    assert cluster.notice_stream() is sys.stderr
+    monkeypatch.setitem(sys.modules, "ipykernel", object())
+    assert cluster.notice_stream() is sys.stdout

@@ -33,6 +33,9 @@ MAX_ACC = "max |acceleration| [m/s$^2$]"
 FRONT = "front wheel position [m]"
 
 
+#: Spectra are drawn as their bins (a crossing of length L at speed v resolves only v/L): steps and markers.
+SPECTRUM_BINS = {"drawstyle": "steps-mid", "marker": "o", "ms": 2.5}
+
 def class_name(c: str) -> str:
     """'Smooth' for the smooth road "S", else 'Class A' etc."""
     return "Smooth" if c == "S" else f"Class {c}"
@@ -491,9 +494,10 @@ def fig_4_14_4_15(runs, levels, classes="SABC"):
             r = runs[(lv, c)]
             axes[0, j].plot(r.time, r.vehicle_acceleration, CH4_LEVEL_STYLE.get(lv, "-"), label=f"P - {lv}%")
             f, A = amplitude_spectrum(r.vehicle_acceleration, r.dt)
-            axes[1, j].plot(f, A, CH4_LEVEL_STYLE.get(lv, "-"), label=f"P - {lv}%")
+            axes[1, j].plot(f, A, CH4_LEVEL_STYLE.get(lv, "-"), label=f"P - {lv}%", **SPECTRUM_BINS)
         axes[0, j].set(xlabel="t [s]", ylabel="acceleration [m/s$^2$]", title=f"Fig. 4.14: {class_name(c)}")
-        axes[1, j].set(xlim=(0, 10), xlabel="frequency [Hz]", ylabel="amplitude [m/s$^2$]", title=f"Fig. 4.15: {class_name(c)}")
+        axes[1, j].set(xlim=(0, 10), xlabel=f"frequency [Hz] (bins of {f[1] - f[0]:.2f} Hz)", ylabel="amplitude [m/s$^2$]",
+                       title=f"Fig. 4.15: {class_name(c)}")
     legends(axes, fontsize=7)
     return fig
 
@@ -509,10 +513,12 @@ def quarter_car_spectra_case(qc, case: int, vehicle, seed_index: int = 0):
             ax = axes[ki, si]
             for li, lv in enumerate(qc.levels):
                 S = qc.spectra[si][ci, ki, li]
-                ax.fill_between(f, np.percentile(S, 5, axis=0), np.percentile(S, 95, axis=0), alpha=0.12, color=f"C{li}")
+                ax.fill_between(f, np.percentile(S, 5, axis=0), np.percentile(S, 95, axis=0), alpha=0.12, color=f"C{li}",
+                                step="mid")
                 ax.plot(f, S[seed_index], CH4_LEVEL_STYLE.get(int(lv), "-"), color=f"C{li}",
-                        label=f"P - {lv}% (seed {qc.seeds[seed_index]})")
-            ax.set(xlim=(0, 6 if case < 5 else (12 if case < 7 else 20)), ylabel="amplitude [m/s$^2$]", title=f"{v:g} m/s, Class {c}")
+                        label=f"P - {lv}% (seed {qc.seeds[seed_index]})", **SPECTRUM_BINS)
+            ax.set(xlim=(0, 6 if case < 5 else (12 if case < 7 else 20)), ylabel="amplitude [m/s$^2$]",
+                   title=f"{v:g} m/s, Class {c}; bins \u0394f = v/L = {f[1] - f[0]:.2f} Hz")
         axes[-1, si].set_xlabel("frequency [Hz]")
     legends(axes, fontsize=6)
     fig.suptitle(f"Fig. 4.{16 + case}: case {case} (m$_v$ = {vehicle.mv:g} kg, k$_v$ = {vehicle.kv:g} N/m, "
