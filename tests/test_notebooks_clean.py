@@ -38,3 +38,19 @@ def test_strip_widgets_removes_state_and_views_keeps_fallbacks():
     strip_widgets(nb)
     assert "widgets" not in nb.metadata
     assert [o.data for o in nb.cells[0].outputs] == [{"text/plain": "VBox()"}]
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.name for p in NOTEBOOKS])
+def test_scaffolding_out_of_view_and_exercises_unanswered(path):
+    """nbval markers live in cell tags, not in the students' code; the chapter notebooks store every
+    exercise unanswered (no hint shown), the solutions notebook every check right."""
+    nb = nbformat.read(str(path), as_version=4)
+    for c in nb.cells:
+        assert "NBVAL_" not in c.source, c.source[:80]
+        assert "papermill" not in c.source.lower() and "nbval" not in c.source.lower(), c.source[:80]   # tool names: not for students
+    checks = [c for c in nb.cells if c.cell_type == "code" and "exercises.check_" in c.source]
+    for c in checks:
+        assert "nbval-check-output" in c.metadata.get("tags", [])
+        text = "".join(o.get("data", {}).get("text/plain", "") for o in c.outputs if o.output_type == "execute_result")
+        assert "Hint" not in text
+        assert text.startswith("✔ right" if path.stem == "solutions" else "… no answer yet"), text[:80]
