@@ -300,3 +300,54 @@ def test_chapter4_panel_offers_a_users_roads():
         thesis.panels.chapter4_panel(roads={"A": record})
     with pytest.raises(ValueError, match="needs 0 \\+ 60 \\+ 0 = 60 m"):
         thesis.panels.chapter4_panel(roads={"short": bvi.MeasuredRoad(x[:100], x[:100] * 0)})
+
+
+@pytest.mark.parametrize("name", sorted(CHAPTER_PANELS))
+def test_every_control_is_explained(name):
+    """Every control of every chapter panel (and the drive-by panel) says in words what it sets; the
+    explanation is the widget's tooltip and a row of the panel's table of controls."""
+    from bvi_lib.drive_by.panel import identification_panel
+    for panel in (CHAPTER_PANELS[name](), identification_panel()):
+        table = panel.controls_table()
+        for c in panel.controls:
+            assert len(c.help) > 10, c.label
+            assert f"| {c.label} | {c.help} |" in table
+            assert c.widget().tooltip == c.help
+
+
+def test_controls_are_wide_and_the_status_line_holds_its_height():
+    """Sliders get CONTROL_WIDTH (not ipywidgets' narrow default); the status line shows a text and a
+    minimum height from the start, so the figure does not jump at the first move."""
+    from bvi_lib import panels
+    panel = Panel(lambda a, kind: a, _ToyView(), [Control.slider("a", "a", 1.0, 0.0, 2.0, 0.5, help="the toy's a"),
+                                                 Control.choice("kind", "kind", "x", ["x", "y"], help="the toy's kind")])
+    box = panel.widget()
+    assert all(wid.layout.width == panels.CONTROL_WIDTH for wid in panel._widgets.values())
+    status = box.children[1]
+    assert status.value == panels.STATUS_IDLE and status.layout.min_height
+    panel._widgets["a"].value = 1.5
+    assert "redrawn in" in status.value and status.layout.min_height
+
+
+@pytest.mark.slow
+def test_no_previous_state_over_another_number_of_spans():
+    """After a change of the number of spans the previous state's x/L belongs to another bridge: not drawn.
+    After a change of the prestress (same bridge length) it is drawn."""
+    panel = thesis.panels.chapter2_panel()
+    panel.render()
+    panel.render(**{**panel.defaults, "prestress": 50})
+    assert all(len(ln.get_xdata()) for ln in panel.view.prev)
+    panel.render(**{**panel.defaults, "prestress": 50, "n_spans": 3})
+    assert all(len(ln.get_xdata()) == 0 for ln in panel.view.prev)
+    labels = [t.get_text() for t in panel._fig.legends[0].get_texts()]
+    assert not any(t.startswith("previous") for t in labels)
+
+
+@pytest.mark.slow
+def test_chapter4_spectra_are_drawn_as_bins_with_their_resolution():
+    """A crossing of L = 60 m at v = 10 m/s resolves v/L = 0.17 Hz: the title says so, the lines are steps."""
+    panel = thesis.panels.chapter4_panel()
+    fig = panel.figure()
+    ax = fig.axes[0]
+    assert "v/L = 0.1" in ax.get_title()           # 0.16-0.17 Hz: the record is a little longer than L/v
+    assert all(ln.get_drawstyle() == "steps-mid" for ln in ax.get_lines() if len(ln.get_xdata()))
