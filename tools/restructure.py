@@ -48,8 +48,8 @@ LAYERS = {
              "result, the metrics of a response, forced response, independent references, the kernels' warm-up",
     "analysis": "reading responses: the contact point, the spectral identification",
     "studies": "the studies: the thesis (thesis/) and drive-by identification (drive_by/)",
-    "present": "presenting: the notebooks' exercises, the web pages",
-    "app": "the application: reproduce (the runner), the report, the bench",
+    "present": "presenting: the notebooks' exercises, the web pages, the API reference",
+    "app": "the application: reproduce (the runner), the report, the bench, serving the dashboard",
 }
 
 #: Module of the flat tree (relative to bvi_lib, dotted) -> its new place.  Subpackages move whole.
@@ -92,14 +92,19 @@ MAPPING = {
     # present
     "exercises": "present.exercises",
     "webpages": "present.webpages",
+    "api": "present.api",                 # the API reference (pdoc); its templates stay in bvi_lib/api_templates
     # app
     "reproduce": "app.reproduce",
     "report": "app.report",
     "bench": "app.bench",
+    "serve": "app.serve",
 }
 
 #: Modules that stay at the top of bvi_lib (outside the layers).
 ROOT_MODULES = ("__init__", "__main__", "moved")
+
+#: Folders of package data that stay at the top of bvi_lib (pyproject's package-data names them there).
+ROOT_DATA = ("api_templates",)
 
 #: Names of the facade that are functions, though an old module has the same name.
 FACADE_FUNCTIONS = ("simulate", "sweep")
@@ -448,7 +453,7 @@ def check_flat(root: Path) -> str:
     if len(todo) == len(MAPPING):
         extra = sorted(p.stem for p in pkg.glob("*.py") if p.stem not in MAPPING and p.stem not in ROOT_MODULES)
         extra += sorted(p.name for p in pkg.iterdir() if p.is_dir() and p.name != "__pycache__"
-                        and p.name not in MAPPING and p.name not in LAYERS)
+                        and p.name not in MAPPING and p.name not in LAYERS and p.name not in ROOT_DATA)
         if extra:
             return (f"modules not in MAPPING: {extra}; add each to MAPPING in {Path(__file__).name} "
                     "(the layer its imports allow), then run again")
