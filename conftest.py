@@ -1,5 +1,5 @@
 """Test-session settings shared by the unit tests and nbval (the notebook kernels inherit
-this environment): quiet progress bars, and static panels (bvi_lib.panels), so that no
+this environment): quiet progress bars, and static panels (bvi_lib.infra.panels), so that no
 widget is created while nbval executes the notebooks.
 
 Tests never write the repository tree (issue 21.3): nbval's kernels start in a folder outside

@@ -2,8 +2,8 @@
 settlement, reproducing Zhong (2016, NDSU).
 
 Units SI; vertical displacement upward positive; P compression positive;
-settlement downward positive (see :mod:`bvi_lib.bridge`).  The thesis's own
-parameter sets, tables and studies live in :mod:`bvi_lib.thesis`.
+settlement downward positive (see :mod:`bvi_lib.model.bridge`).  The thesis's own
+parameter sets, tables and studies live in :mod:`bvi_lib.studies.thesis`.
 
 Importing the package loads only what a crossing needs (numpy, scipy,
 numba); plotting (matplotlib), the thesis's studies and panels (pandas,
@@ -21,31 +21,32 @@ from . import moved
 
 moved.install()                 # old module paths (before issue 23's layer folders) keep working
 
-from . import cache             # noqa: E402
-from .bridge import Bridge, G, Prestress
-from .cache import cached
-from .metrics import (amplitude_spectrum, detectability, extremes, impact_factor, linear_r2, peak_error, peak_statistics, rms,
-                      spectral_peak, traversed_spectrum)
-from .modal import ModalBasis, modal_analysis
-from .precompute import Precomputation, PrecomputationCache
-from .report import compare, verdict
-from .rigidity import effective_rigidity
-from .road import ISO_CLASSES, FunctionRoad, Road, RoadProfile, RoadSum
-from .road_features import Bump, Joint, Pothole, joints_at_supports
-from .road_record import MeasuredRoad
-from .simulate import ConvergenceError, SimulationResult, simulate
-from .statics import (
-                      beam_column_deflection,
-                      gravity_deflection,
-                      initial_deflection,
-                      prestress_camber,
-                      settlement_deflection,
-                      settlement_membrane_tension,
-                      static_deflection,
+from .infra import cache             # noqa: E402
+from .model.bridge import Bridge, G, Prestress
+from .infra.cache import cached
+from .solve.metrics import (amplitude_spectrum, detectability, extremes, impact_factor, linear_r2, peak_error, peak_statistics, rms,
+                            spectral_peak, traversed_spectrum)
+from .model.modal import ModalBasis, modal_analysis
+from .solve.precompute import Precomputation, PrecomputationCache
+from .app.report import compare, verdict
+from .model.rigidity import effective_rigidity
+from .model.road import ISO_CLASSES, FunctionRoad, Road, RoadProfile, RoadSum
+from .model.road_features import Bump, Joint, Pothole, joints_at_supports
+from .model.road_record import MeasuredRoad
+from .solve.simulate import ConvergenceError, SimulationResult, simulate
+from .model.statics import (
+                            beam_column_deflection,
+                            gravity_deflection,
+                            initial_deflection,
+                            prestress_camber,
+                            settlement_deflection,
+                            settlement_membrane_tension,
+                            static_deflection,
 )
-from .tables import read_table
-from .vehicles import HalfCar, MovingForce, QuarterCar, RigidBar
-from . import cluster, warm as _warm
+from .infra.data_tables import read_table
+from .model.vehicles import HalfCar, MovingForce, QuarterCar, RigidBar
+from .infra import cluster
+from .solve import warm as _warm
 
 # the Dask workers load the compiled kernels when a cluster starts (cluster.py itself knows no physics)
 cluster.add_warm_up(_warm.warm_worker)
@@ -61,7 +62,7 @@ __all__ = [
 ]
 
 #: Names imported on first use: name -> the submodule that defines it.
-_LAZY = {"sweep": "sweep", "SweepError": "sweep", "SweepResult": "sweep"}
+_LAZY = {"sweep": "infra.sweep", "SweepError": "infra.sweep", "SweepResult": "infra.sweep"}
 
 
 def __getattr__(name):
@@ -82,7 +83,7 @@ def __dir__():
 
 
 class _Package(types.ModuleType):
-    """The package module: importing the submodule :mod:`bvi_lib.sweep` (as :mod:`bvi_lib.thesis`
+    """The package module: importing the submodule :mod:`bvi_lib.infra.sweep` (as :mod:`bvi_lib.studies.thesis`
     does) must not replace the function ``bvi_lib.sweep`` by the module of that name (the import
     system sets the parent's attribute); the function is then found by :func:`__getattr__`.  Nor
     does importing an old module path (:mod:`bvi_lib.moved`) replace a function of that name

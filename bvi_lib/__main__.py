@@ -21,21 +21,21 @@ def main(argv=None) -> int:
     rep.add_argument("--lock-timeout", type=float, default=None,
                      help="seconds to wait while another run uses the same --output (default: $BVI_LOCK_TIMEOUT "
                           "or 3600; 0: fail at once, exit code 3)")
-    api = sub.add_parser("api", help="write the API reference (output/html/api/) from the docstrings (bvi_lib.api)")
+    api = sub.add_parser("api", help="write the API reference (output/html/api/) from the docstrings (bvi_lib.present.api)")
     api.add_argument("--output", help="output folder (default: output/); the pages go to OUTPUT/html/api/")
     api.add_argument("--force", action="store_true", help="rebuild even if the sources did not change")
     rep.add_argument("--no-api", action="store_true",
                      help="do not write the API reference output/html/api/ (default: $BVI_API, 0 or 1, or write it)")
     sub.add_parser("bench", help="print timing figures of the core computations and of sweeps")
-    sub.add_parser("warm", help="compile the time-stepping kernels once into numba's disk cache (bvi_lib.warm)")
-    srv = sub.add_parser("serve", help="serve the dashboard with Voila and preheated kernels (bvi_lib.serve)")
+    sub.add_parser("warm", help="compile the time-stepping kernels once into numba's disk cache (bvi_lib.solve.warm)")
+    srv = sub.add_parser("serve", help="serve the dashboard with Voila and preheated kernels (bvi_lib.app.serve)")
     srv.add_argument("--port", type=int, default=8866, help="port (default 8866)")
     srv.add_argument("--ip", default="127.0.0.1", help="address to bind (default 127.0.0.1, this machine only)")
     srv.add_argument("--pool", type=int, default=None, help="preheated kernels kept ready (default: voila.json, 4)")
     args = parser.parse_args(argv)
     # each command imports only what it runs (bench and warm need no papermill)
     if args.command == "reproduce":
-        from .reproduce import reproduce
+        from .app.reproduce import reproduce
 
         try:
             return reproduce(out_dir=args.output, only=args.only, timeout=args.cell_timeout, in_place=args.in_place,
@@ -47,8 +47,8 @@ def main(argv=None) -> int:
             rep.exit(1, f"{rep.prog}: error: cannot write{where}: {exc.strerror or exc}; choose a writable "
                         f"folder with --output (default: output/)\n")
     if args.command == "api":
-        from .api import write_api
-        from .reproduce import ROOT
+        from .present.api import write_api
+        from .app.reproduce import ROOT
 
         try:
             print(f"API reference: {write_api(args.output or ROOT / 'output', force=args.force)}")
@@ -58,15 +58,15 @@ def main(argv=None) -> int:
                         f"folder with --output (default: output/)\n")
         return 0
     if args.command == "warm":
-        from .warm import warm
+        from .solve.warm import warm
 
         warm()
         return 0
     if args.command == "serve":
-        from .serve import serve
+        from .app.serve import serve
 
         serve(args.port, args.ip, args.pool)
-    from .bench import main as bench
+    from .app.bench import main as bench
 
     return bench()
 

@@ -28,8 +28,46 @@ import importlib.abc
 import importlib.util
 import sys
 
-#: Old module name -> new module name (filled by tools/restructure.py; empty on the flat tree).
-MOVED: dict = {}
+#: Old module name -> new module name (written by tools/restructure.py).
+MOVED: dict = {
+    "bvi_lib.checks": "bvi_lib.infra.checks",
+    "bvi_lib.cache": "bvi_lib.infra.cache",
+    "bvi_lib.lock": "bvi_lib.infra.lock",
+    "bvi_lib.cluster": "bvi_lib.infra.cluster",
+    "bvi_lib.sweep": "bvi_lib.infra.sweep",
+    "bvi_lib.plotting": "bvi_lib.infra.plotting",
+    "bvi_lib.panels": "bvi_lib.infra.panels",
+    "bvi_lib.tables": "bvi_lib.infra.data_tables",
+    "bvi_lib.bridge": "bvi_lib.model.bridge",
+    "bvi_lib.fe": "bvi_lib.model.fe",
+    "bvi_lib.admissible": "bvi_lib.model.admissible",
+    "bvi_lib.modal": "bvi_lib.model.modal",
+    "bvi_lib.statics": "bvi_lib.model.statics",
+    "bvi_lib.rigidity": "bvi_lib.model.rigidity",
+    "bvi_lib.vehicles": "bvi_lib.model.vehicles",
+    "bvi_lib.road": "bvi_lib.model.road",
+    "bvi_lib.road_features": "bvi_lib.model.road_features",
+    "bvi_lib.road_record": "bvi_lib.model.road_record",
+    "bvi_lib.hermite": "bvi_lib.solve.hermite",
+    "bvi_lib.newmark": "bvi_lib.solve.newmark",
+    "bvi_lib.precompute": "bvi_lib.solve.precompute",
+    "bvi_lib.simulate": "bvi_lib.solve.simulate",
+    "bvi_lib.metrics": "bvi_lib.solve.metrics",
+    "bvi_lib.forced": "bvi_lib.solve.forced",
+    "bvi_lib.reference": "bvi_lib.solve.reference",
+    "bvi_lib.warm": "bvi_lib.solve.warm",
+    "bvi_lib.contact": "bvi_lib.analysis.contact",
+    "bvi_lib.identify": "bvi_lib.analysis.identify",
+    "bvi_lib.thesis": "bvi_lib.studies.thesis",
+    "bvi_lib.drive_by": "bvi_lib.studies.drive_by",
+    "bvi_lib.exercises": "bvi_lib.present.exercises",
+    "bvi_lib.webpages": "bvi_lib.present.webpages",
+    "bvi_lib.api": "bvi_lib.present.api",
+    "bvi_lib.reproduce": "bvi_lib.app.reproduce",
+    "bvi_lib.report": "bvi_lib.app.report",
+    "bvi_lib.bench": "bvi_lib.app.bench",
+    "bvi_lib.serve": "bvi_lib.app.serve",
+}
 
 
 def new_name(name: str, moved: dict | None = None) -> str | None:

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from bvi_lib.admissible import admissible_functions
+from bvi_lib.model.admissible import admissible_functions
 
 
 @pytest.mark.parametrize("sup", [[0, 1], [0, 0.5, 1], [0, 0.3, 0.65, 1]])

@@ -1,5 +1,5 @@
-"""The API reference (bvi_lib.api, pdoc): a page for every public module, an anchor for every name of a
-module's ``__all__`` (the lazily imported names of ``bvi_lib`` and ``bvi_lib.thesis`` included), nothing
+"""The API reference (bvi_lib.present.api, pdoc): a page for every public module, an anchor for every name of a
+module's ``__all__`` (the lazily imported names of ``bvi_lib`` and ``bvi_lib.studies.thesis`` included), nothing
 loaded from the network, 0644 pages, and every link the notebooks' markdown makes into
 ``../output/html/api/`` resolves to an existing page and anchor.  The reference is built once into a
 temporary folder (about 25 s of CPU)."""
@@ -59,7 +59,7 @@ def test_a_page_for_every_public_module(site):
             parts.pop()
         if not any(p.startswith("_") for p in parts):
             expected.add(".".join(parts))
-    assert {"bvi_lib", "bvi_lib.simulate", "bvi_lib.thesis", "bvi_lib.thesis.params", "bvi_lib.drive_by"} <= expected
+    assert {"bvi_lib", "bvi_lib.simulate", "bvi_lib.studies.thesis", "bvi_lib.studies.thesis.params", "bvi_lib.studies.drive_by"} <= expected
     assert set(api.public_modules()) == expected
     missing = [m for m in sorted(expected) if not (site / "api" / api.page_of(m)).is_file()]
     assert not missing, f"no API page for {missing}"
@@ -69,7 +69,7 @@ def test_a_page_for_every_public_module(site):
 
 def test_every_exported_name_has_an_anchor(site):
     """Each name of a module's __all__ that is not itself a module has an element with that id on the
-    module's page; for bvi_lib and bvi_lib.thesis these include names their __getattr__ imports lazily
+    module's page; for bvi_lib and bvi_lib.studies.thesis these include names their __getattr__ imports lazily
     (sweep, comparison_frame...), which pdoc would otherwise miss."""
     missing = {}
     for name in api.public_modules():
@@ -80,7 +80,7 @@ def test_every_exported_name_has_an_anchor(site):
             missing[name] = lost
     assert not missing, f"names of __all__ without an anchor on their page: {missing}"
     assert "sweep" in parse(site / "api" / "bvi_lib.html").ids
-    assert "THESIS_S1" in parse(site / "api" / "bvi_lib/thesis/params.html").ids
+    assert "THESIS_S1" in parse(site / "api" / "bvi_lib/studies/thesis/params.html").ids
 
 
 def test_pages_load_nothing_from_the_network_and_are_public(site):
@@ -90,7 +90,7 @@ def test_pages_load_nothing_from_the_network_and_are_public(site):
     for p in pages:
         assert not parse(p).external, f"{p.name}: {parse(p).external}"
         assert oct(p.stat().st_mode & 0o777) == oct(0o644)
-    params = (site / "api" / "bvi_lib/thesis/params.html").read_text(encoding="utf-8")
+    params = (site / "api" / "bvi_lib/studies/thesis/params.html").read_text(encoding="utf-8")
     src = re.search(r'<script src="([^"?]*MathJax\.js)', params).group(1)
     assert src == "../../../mathjax/MathJax.js" and (site / "api" / "bvi_lib/thesis" / src).resolve().is_file()
 
@@ -127,7 +127,7 @@ def test_link_check_finds_a_broken_link(site, tmp_path, monkeypatch):
     nb = nbformat.v4.new_notebook()
     nb.cells = [nbformat.v4.new_markdown_cell(f"[ok]({API_PREFIX}bvi_lib/simulate.html#simulate), "
                                               f"[no anchor]({API_PREFIX}bvi_lib/simulate.html#nonesuch), "
-                                              f"<a href='{API_PREFIX}bvi_lib/vehicles/THESIS_S1.html'>no page</a>")]
+                                              f"<a href='{API_PREFIX}bvi_lib/model/vehicles/THESIS_S1.html'>no page</a>")]
     nbformat.write(nb, str(nbs / "x.ipynb"))
     monkeypatch.setitem(globals(), "ROOT", tmp_path)
     assert len(notebook_api_links()) == 3

@@ -30,11 +30,11 @@ import pytest
 import bvi_lib as bvi
 from bvi_lib import cluster, contact, identify, panels, thesis
 from bvi_lib import reproduce as rp
-from bvi_lib.drive_by import features as dbf, figures as dbfig, panel as dbpanel, passes as dbp
-from bvi_lib.drive_by import posterior as dbpost, profile_figures as dbpf, profile_studies as dbs
-from bvi_lib.drive_by import robustness as dbr, studies as dbst, tables as dbt
-from bvi_lib.checks import check_seed
-from bvi_lib.reproduce import cell_timeout
+from bvi_lib.studies.drive_by import features as dbf, figures as dbfig, panel as dbpanel, passes as dbp
+from bvi_lib.studies.drive_by import posterior as dbpost, profile_figures as dbpf, profile_studies as dbs
+from bvi_lib.studies.drive_by import robustness as dbr, studies as dbst, tables as dbt
+from bvi_lib.infra.checks import check_seed
+from bvi_lib.app.reproduce import cell_timeout
 
 EI, M = 3.2448e9, 2052.0
 
@@ -377,7 +377,7 @@ CASES = [
 # ======================================================================================================
 
 
-sweep_mod = importlib.import_module("bvi_lib.sweep")    # bvi_lib.sweep is also the function
+sweep_mod = importlib.import_module("bvi_lib.infra.sweep")    # bvi_lib.sweep is also the function
 
 
 @lru_cache(maxsize=None)

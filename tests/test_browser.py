@@ -70,7 +70,7 @@ def test_web_pages_typeset_offline(tmp_path, capsys):
     from nbconvert import HTMLExporter
 
     import browser_pages
-    from bvi_lib.webpages import chapter_title
+    from bvi_lib.present.webpages import chapter_title
 
     before = _notebook_bytes()
     site = browser_pages.build_site(tmp_path / "site")

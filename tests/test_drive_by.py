@@ -1,4 +1,4 @@
-"""Studies around the drive-by estimator (bvi_lib.drive_by: studies, panel, figures,
+"""Studies around the drive-by estimator (bvi_lib.studies.drive_by: studies, panel, figures,
 thesis.peaks): shapes and bookkeeping on small runs, and physics checks against independent
 formulas (P/P_cr from Euler's load, the sign of the frequency change under each hypothesis, the
 undamped quarter car's spectral peak at sqrt(k/m)/2 pi)."""
@@ -11,8 +11,8 @@ import pytest
 matplotlib.use("Agg")
 
 from bvi_lib import drive_by, identify, thesis  # noqa: E402
-from bvi_lib.drive_by import figures as drive_by_figures, panel as drive_by_panel  # noqa: E402
-from bvi_lib.thesis import peaks  # noqa: E402
+from bvi_lib.studies.drive_by import figures as drive_by_figures, panel as drive_by_panel  # noqa: E402
+from bvi_lib.studies.thesis import peaks  # noqa: E402
 
 SMALL_TABLE = np.arange(0.0, 141.0, 35.0)
 

@@ -1,4 +1,4 @@
-"""The drive-by posterior of the ridden profile (bvi_lib.drive_by: features, passes, tables, posterior).
+"""The drive-by posterior of the ridden profile (bvi_lib.studies.drive_by: features, passes, tables, posterior).
 
 Independent checks: the DCT-II closed form for the cosine features; Monte Carlo for the white-noise
 covariance; the superposition of the static profile against full simulations of the same bridge;
@@ -13,8 +13,8 @@ import pytest
 from scipy import integrate, stats
 
 import bvi_lib as bvi
-from bvi_lib.drive_by import features, passes, posterior, tables as T
-from bvi_lib.thesis.params import chapter4_bridge
+from bvi_lib.studies.drive_by import features, passes, posterior, tables as T
+from bvi_lib.studies.thesis.params import chapter4_bridge
 
 CAR = bvi.QuarterCar(mv=1000.0, kv=4.0e4, cv=2000.0)
 SETUP = passes.PassSetup(speed=10.0, dt=2e-3, approach_record=60.0, warm_up=20.0)
@@ -337,7 +337,7 @@ def test_bad_passes_name_the_pass(known_tables):
 def test_robustness_table_rules():
     """Coverage, bias and the goal (coverage >= 0.9 and |bias| <= half the half-width, or flagged >= 0.8),
     on hand-made results: a good row, a biased row that is flagged, and a biased row that is not."""
-    from bvi_lib.drive_by import robustness as rb
+    from bvi_lib.studies.drive_by import robustness as rb
     n = 10
     k = np.linspace(20, 110, n)
     def row(shift, half, p):
@@ -368,8 +368,8 @@ def test_robustness_table_rules():
 def test_profile_figures_draw_their_data(known_tables):
     import matplotlib.pyplot as plt
     import pandas as pd
-    from bvi_lib.drive_by import profile_figures as pf
-    from bvi_lib.identify import Posterior
+    from bvi_lib.studies.drive_by import profile_figures as pf
+    from bvi_lib.analysis.identify import Posterior
     g = np.linspace(0, 150, 301)
     d = np.exp(-0.5 * ((g - 70) / 3) ** 2)
     post = Posterior(g, d / np.trapezoid(d, g), 10)
@@ -411,7 +411,7 @@ def test_averaging_over_hypotheses_gives_their_probabilities(known_tables):
 def test_every_robustness_row_perturbs_what_it_names():
     """Each row of the robustness table applied to the design bridge, car and setup changes exactly the
     quantity it names, by the stated amount (both signs)."""
-    from bvi_lib.drive_by import robustness as rb
+    from bvi_lib.studies.drive_by import robustness as rb
     for row in rb.ROWS:
         for sign in (1, -1):
             b = row.bridge(REF, sign)

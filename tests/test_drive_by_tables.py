@@ -1,4 +1,4 @@
-"""The drive-by panel's shipped likelihood tables (data/drive_by/panel_likelihoods.npz, bvi_lib.drive_by.panel_tables).
+"""The drive-by panel's shipped likelihood tables (data/drive_by/panel_likelihoods.npz, bvi_lib.studies.drive_by.panel_tables).
 
 Checked against an independent fresh computation: the slow test recomputes one shipped table with
 ``identify.synthetic_likelihood`` (the panel's seeds and n_sims, an empty cache) and compares the fitted mean and
@@ -13,9 +13,9 @@ import warnings
 import numpy as np
 import pytest
 
-from bvi_lib.drive_by import panel, panel_tables
-from bvi_lib.drive_by.studies import HYPOTHESES, base_model
-from bvi_lib.identify import synthetic_likelihood
+from bvi_lib.studies.drive_by import panel, panel_tables
+from bvi_lib.studies.drive_by.studies import HYPOTHESES, base_model
+from bvi_lib.analysis.identify import synthetic_likelihood
 
 NAMES = [panel_tables.table_name(h, v, c) for h in HYPOTHESES for v in panel.SPEEDS for c in panel.CLASSES]
 
@@ -78,7 +78,7 @@ def test_panel_builds_and_announces_a_table_it_cannot_take_from_the_file(tmp_pat
 def test_panel_without_prefetch_opens_with_its_default_state_only():
     """Panel(prefetch=False) (the drive-by panel: seconds per state) computes one state at its first render;
     the default prefetch computes the default and both ends of every control."""
-    from bvi_lib.panels import Control, Panel, View
+    from bvi_lib.infra.panels import Control, Panel, View
 
     class Lines(View):
         def setup(self, fig):

@@ -1,4 +1,4 @@
-"""Exercise checks (bvi_lib.exercises): the worked answer is 'right', a wrong one 'not yet' with the mistake
+"""Exercise checks (bvi_lib.present.exercises): the worked answer is 'right', a wrong one 'not yet' with the mistake
 named where it is a common one (sign, unit, factor of 2) and one hint at a time; no answer shows no hint.
 The right and wrong values come from closed forms derived by hand here (the checks use the FE modes /
 beam theory / the solver), never from the checks themselves."""

@@ -1,4 +1,4 @@
-"""Drive-by identification (bvi_lib.contact, bvi_lib.identify).
+"""Drive-by identification (bvi_lib.analysis.contact, bvi_lib.analysis.identify).
 
 Independent checks: the closed form of Yang, Lin & Yau (2004) for the contact point of a light
 vehicle on a simply supported span; the contact acceleration recovered from the body response
@@ -27,7 +27,7 @@ def yang_run(dt=1e-4):
 
 
 def yang_closed_form(t, car, derivative=0):
-    """bvi_lib.reference.yang_contact_point, checked here against the formula written out once more."""
+    """bvi_lib.solve.reference.yang_contact_point, checked here against the formula written out once more."""
     bridge = bvi.Bridge(spans=[L], EI=EI, m=M, zeta=0.0)
     P = car.mv * 9.81
     wb, wd = (np.pi / L) ** 2 * np.sqrt(EI / M), np.pi * V / L

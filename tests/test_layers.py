@@ -111,9 +111,11 @@ def layer_of(name: str) -> int:
 
 @layered
 def test_every_module_lies_in_a_layer():
-    """The tree is the layers: bvi_lib/ holds only the facade, __main__, moved and the layer folders."""
+    """The tree is the layers: bvi_lib/ holds only the facade, __main__, moved, the layer folders and
+    the package data of api_templates/ (pdoc's template, no code)."""
     top = sorted(p.name for p in PACKAGE.iterdir() if p.name != "__pycache__" and not p.name.startswith("."))
-    assert top == sorted(["__init__.py", "__main__.py", "moved.py", *LAYERS]), top
+    assert top == sorted(["__init__.py", "__main__.py", "moved.py", "api_templates", *LAYERS]), top
+    assert not list((PACKAGE / "api_templates").glob("*.py"))
     for layer in LAYERS:
         assert (PACKAGE / layer / "__init__.py").is_file(), layer
 

@@ -1,4 +1,4 @@
-"""bvi_lib.lock: one holder at a time, the holder named, a killed holder never blocks."""
+"""bvi_lib.infra.lock: one holder at a time, the holder named, a killed holder never blocks."""
 import os
 import signal
 import socket
@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from bvi_lib.lock import LockTimeout, folder_lock, read_holder
+from bvi_lib.infra.lock import LockTimeout, folder_lock, read_holder
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -59,7 +59,7 @@ def test_holder_recorded_and_timeout_names_it(tmp_path):
 def test_a_sigkilled_holder_never_blocks(tmp_path):
     """The kernel drops a killed holder's flock: the next process takes the folder at once and
     says that the lock it replaced was stale (its pid is gone)."""
-    code = ("import sys, time; from bvi_lib.lock import folder_lock\n"
+    code = ("import sys, time; from bvi_lib.infra.lock import folder_lock\n"
             f"with folder_lock({str(tmp_path)!r}):\n    print('held', flush=True); time.sleep(600)")
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     holder = subprocess.Popen([sys.executable, "-c", code], env=env, stdout=subprocess.PIPE, text=True)

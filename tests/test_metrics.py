@@ -210,7 +210,7 @@ def test_metrics_messages_and_edges_written_out():
     record is legal (min = max = rms = the sample), an empty or all-zero reference has no peak,
     spectral_peak searches from 0 Hz by default, traversed_spectrum samples at dt = 1 ms by default
     (a record of length / (speed dt) samples: 10 m at 10 m/s -> 1000 samples -> 501 lines)."""
-    import bvi_lib.metrics as mt
+    import bvi_lib.solve.metrics as mt
 
     assert mt.extremes([2.0]) == {"min": 2.0, "max": 2.0, "rms": 2.0}
     for call, exc, msg in [
@@ -240,7 +240,7 @@ def test_peak_statistics_mode_and_messages():
     """Mutation testing (issue 21.6): three spectra on lines 1, 2, 3 Hz peaking at 3, 3 and 1 Hz:
     the modal peak is 3 Hz (not the lowest peak), held by 2 of 3 realizations, on a line spacing of
     1 Hz; bad f and S are named, and a 1-D S is refused (S must be (n_realizations, n_f))."""
-    import bvi_lib.metrics as mt
+    import bvi_lib.solve.metrics as mt
 
     f = np.array([1.0, 2.0, 3.0])
     S = np.array([[0.0, 1.0, 2.0], [0.0, 1.0, 5.0], [4.0, 1.0, 0.0]])

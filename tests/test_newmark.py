@@ -20,7 +20,7 @@ import pytest
 import bvi_lib as bvi
 from bvi_lib import thesis
 from bvi_lib import newmark
-from bvi_lib.reference import newmark_sdof_free
+from bvi_lib.solve.reference import newmark_sdof_free
 
 
 def _run(scheme, omega_b, zeta_b, m, k, c, dt, n, x0b=1.0, x0v=0.02):
@@ -246,7 +246,7 @@ def test_integrate_linear_is_the_exact_discrete_newmark_oscillator():
     """integrate_linear (used by forced.py and reference.py) with the kernels' update: an
     undamped oscillator under Newmark's average acceleration rule is x_n = cos(n Omega dt)
     exactly, with tan(Omega dt / 2) = omega dt / 2 (no amplitude error, period elongation)."""
-    from bvi_lib.newmark import integrate_linear, newmark_constants
+    from bvi_lib.solve.newmark import integrate_linear, newmark_constants
 
     omega, dt, n = 2 * np.pi * 3.0, 0.02, 400
     a0 = newmark_constants(dt)[0]
@@ -269,8 +269,8 @@ def test_convoy_block_solve_equals_the_dense_solve(n_modes, cars):
     dense coupled system assembled and solved by numpy at every step (bench.naive_coupled, the same
     Newmark update), on the same axle tables; a multi-vehicle convoy on a rough road."""
     import importlib
-    from bvi_lib.bench import naive_coupled
-    stages = importlib.import_module("bvi_lib.simulate")          # the module (bvi.simulate is the function)
+    from bvi_lib.app.bench import naive_coupled
+    stages = importlib.import_module("bvi_lib.solve.simulate")          # the module (bvi.simulate is the function)
     bridge = thesis.chapter3_bridge(settlement={0: 0.072})
     vehicles = ([CAR, bvi.QuarterCar(1200.0, 5e5, cv=2e3), CAR] if cars.startswith("half")
                 else [bvi.QuarterCar(1000.0 + 50 * i, 4e5, cv=1e3) for i in range(9)])

@@ -6,7 +6,7 @@ from pathlib import Path
 import nbformat
 import pytest
 
-from bvi_lib.reproduce import strip_widgets
+from bvi_lib.app.reproduce import strip_widgets
 
 NOTEBOOKS = sorted((Path(__file__).resolve().parent.parent / "notebooks").glob("*.ipynb"))
 

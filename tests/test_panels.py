@@ -1,4 +1,4 @@
-"""Live panels (bvi_lib.panels, bvi_lib.thesis.panels): every chapter panel draws at its
+"""Live panels (bvi_lib.infra.panels, bvi_lib.studies.thesis.panels): every chapter panel draws at its
 default and at the extremes of every control; the widget path redraws on a control change,
 shows (and does not raise) a redraw error, and builds no Output widget (the nbclient stall)."""
 import numpy as np
@@ -6,7 +6,7 @@ import pytest
 
 import bvi_lib as bvi
 from bvi_lib import thesis
-from bvi_lib.panels import Control, Panel, View, live_default, steady_ylim
+from bvi_lib.infra.panels import Control, Panel, View, live_default, steady_ylim
 
 CHAPTER_PANELS = {"chapter 2": thesis.panels.chapter2_panel, "chapter 3": thesis.panels.chapter3_panel,
                   "chapter 4": thesis.panels.chapter4_panel}
@@ -142,7 +142,7 @@ def _pixels(png):
 
 def test_blitted_image_equals_a_full_redraw():
     """After moves, the blitted PNG (static bitmap + redrawn lines) matches a full draw of the same figure."""
-    from bvi_lib.panels import _encode
+    from bvi_lib.infra.panels import _encode
     panel = _toy()
     panel.render()
     panel.render(a=1.5)
@@ -306,7 +306,7 @@ def test_chapter4_panel_offers_a_users_roads():
 def test_every_control_is_explained(name):
     """Every control of every chapter panel (and the drive-by panel) says in words what it sets; the
     explanation is the widget's tooltip and a row of the panel's table of controls."""
-    from bvi_lib.drive_by.panel import identification_panel
+    from bvi_lib.studies.drive_by.panel import identification_panel
     for panel in (CHAPTER_PANELS[name](), identification_panel()):
         table = panel.controls_table()
         for c in panel.controls:

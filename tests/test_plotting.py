@@ -1,4 +1,4 @@
-"""bvi_lib.plotting: the notebook style, atomic figure saving, legends only where labelled."""
+"""bvi_lib.infra.plotting: the notebook style, atomic figure saving, legends only where labelled."""
 import matplotlib
 
 matplotlib.use("Agg")
@@ -117,7 +117,7 @@ def test_save_removes_the_temporaries_of_a_killed_run(tmp_path):
     import os
     import time
 
-    from bvi_lib.cache import STALE_SECONDS
+    from bvi_lib.infra.cache import STALE_SECONDS
 
     old_tmp, old_png, fresh = tmp_path / ".a.png.x1.tmp", tmp_path / ".a.png.x2.png", tmp_path / ".b.png.x3.tmp"
     for f in (old_tmp, old_png, fresh):

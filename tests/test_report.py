@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import bvi_lib as bvi
-from bvi_lib.report import REPORT_ENV, write_report
+from bvi_lib.app.report import REPORT_ENV, write_report
 
 
 def test_within_is_relative(capsys):
@@ -51,7 +51,7 @@ def test_headline_explains_every_miss_once_per_reason(tmp_path):
              bvi.compare("Table 2.2", "f", 1.0, 2.0, 0.1, quiet=True, note="Ref. [19]'s beam. Other detail"),
              bvi.compare("Identification", "g", 1.0, 1.0, 0.1, quiet=True)]
     assert "reason" not in items[0] and items[1]["reason"] == "the road moves it"
-    from bvi_lib.report import headline, miss_reason
+    from bvi_lib.app.report import headline, miss_reason
     assert miss_reason(items[3]) == "another beam (EI 2.7 %; m)"
     assert miss_reason(items[4]) == "no reason recorded"
     assert miss_reason(items[5]) == "Ref. [19]'s beam"               # "Ref." does not end the sentence

@@ -5,7 +5,7 @@ import json
 import nbformat
 import pytest
 
-from bvi_lib.reproduce import reproduce
+from bvi_lib.app.reproduce import reproduce
 
 
 def _write(path, sources):
@@ -61,7 +61,7 @@ def test_panel_error_fails_the_run_and_no_widget_state_is_stored(tmp_path, capsy
     only inside a widget callback); a working panel leaves no widget state in the stored copy."""
     nb_dir, out = tmp_path / "nb", tmp_path / "out"
     nb_dir.mkdir()
-    view = ("from bvi_lib.panels import Control, Panel, View\n"
+    view = ("from bvi_lib.infra.panels import Control, Panel, View\n"
             "class V(View):\n    def setup(self, fig):\n        self.ln = fig.subplots().plot([], [])[0]\n"
             "    def update(self, data, values, previous):\n        self.ln.set_data([0, 1], [0, data])\n")
     ok_panel = view + "Panel(lambda a: a, V(), [Control.slider('a', 'a', 1.0, 0.0, 2.0, 0.5)]).show()"
@@ -97,7 +97,7 @@ def test_output_folder_governs_figures_and_cache(tmp_path):
 
 
 def test_cell_timeout_is_validated(monkeypatch):
-    from bvi_lib.reproduce import cell_timeout, start_timeout
+    from bvi_lib.app.reproduce import cell_timeout, start_timeout
 
     assert cell_timeout(0) is None and cell_timeout("12") == 12.0
     monkeypatch.setenv("BVI_CELL_TIMEOUT", "5")
@@ -179,7 +179,7 @@ def _reproduce_process(nb_dir, out, stderr_path, *args):
 
     root = str(Path(__file__).resolve().parent.parent)
     env = dict(os.environ, PYTHONPATH=os.pathsep.join([root] + [p for p in [os.environ.get("PYTHONPATH")] if p]))
-    code = ("import sys; from bvi_lib.reproduce import reproduce; "
+    code = ("import sys; from bvi_lib.app.reproduce import reproduce; "
             f"sys.exit(reproduce(notebook_dir={str(nb_dir)!r}, out_dir={str(out)!r}, timeout=300{''.join(args)}))")
     return subprocess.Popen([sys.executable, "-c", code], env=env, stdout=subprocess.DEVNULL,
                             stderr=open(stderr_path, "w"))
@@ -240,7 +240,7 @@ def test_a_held_output_times_out_naming_its_holder(tmp_path, capsys):
     import os
     import socket
 
-    from bvi_lib.lock import folder_lock
+    from bvi_lib.infra.lock import folder_lock
 
     nb_dir, out = tmp_path / "nb", tmp_path / "out"
     nb_dir.mkdir()

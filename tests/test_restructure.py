@@ -82,6 +82,9 @@ def test_file_depth():
     assert got == 'DATA = Path(__file__).resolve().parents[2] / "data"'
     got, _ = rs.rewrite_file_depth("P = Path(__file__).resolve().parent", 1)
     assert got == "P = Path(__file__).resolve().parents[1]"
+    # the indexed form (a module inside a moved subpackage): it once became "parents[1]s[2]"
+    got, _ = rs.rewrite_file_depth('T = Path(__file__).resolve().parents[2] / "data"', 1)
+    assert got == 'T = Path(__file__).resolve().parents[3] / "data"'
 
 
 def _git(cwd, *args):

@@ -155,7 +155,7 @@ def test_hermite_grid_step_and_size_limit():
     """Mutation testing (issue 21.6): the FunctionRoad table has step exactly spacing/20 from 0 to
     length (``ceil(20 L / spacing) + 1`` points); exactly MAX_GRID_POINTS points are allowed, one
     more is refused with the ratio length/spacing in the message."""
-    from bvi_lib.road import MAX_GRID_POINTS, hermite_grid
+    from bvi_lib.model.road import MAX_GRID_POINTS, hermite_grid
 
     g = hermite_grid(2.0, 0.1)
     assert g.size == 401 and g[0] == 0.0 and g[-1] == 2.0

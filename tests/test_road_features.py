@@ -1,4 +1,4 @@
-"""Local road features (bvi_lib.road_features): geometry against closed forms, and an expansion
+"""Local road features (bvi_lib.model.road_features): geometry against closed forms, and an expansion
 joint at each support against its impulse on a quarter car."""
 import warnings
 

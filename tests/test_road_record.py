@@ -1,4 +1,4 @@
-"""Measured roads (bvi_lib.road_record): CSV round trip, validation, identity, runs on and off the bridge."""
+"""Measured roads (bvi_lib.model.road_record): CSV round trip, validation, identity, runs on and off the bridge."""
 import pickle
 import warnings
 
@@ -7,7 +7,7 @@ import pytest
 
 import bvi_lib as bvi
 from bvi_lib import thesis
-from bvi_lib.road_record import read_csv, write_csv
+from bvi_lib.model.road_record import read_csv, write_csv
 
 
 def wave(s):

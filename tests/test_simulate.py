@@ -155,7 +155,7 @@ def test_settled_left_support_no_jump_at_entry():
     z, zd, _ = res.vehicle_dofs(0)["z_c"]
     assert z[0] == pytest.approx(-0.072, rel=1e-12) and zd[0] == 0.0
     assert res.vehicle_acceleration[0] == pytest.approx(0.0, abs=1e-12)
-    from bvi_lib.statics import beam_column_deflection
+    from bvi_lib.model.statics import beam_column_deflection
     slope = beam_column_deflection(bridge, np.array([0.0]), q=-bridge.m * bvi.G, derivative=1)[0]
     expected = -car.static_axle_loads - np.array([car.ct1 * 30.0 * slope, 0.0])
     np.testing.assert_allclose(res.contact_forces[0], expected, rtol=1e-9)
@@ -216,7 +216,7 @@ def test_point_load_response_settles_to_the_modal_static_deflection():
     """A constant point force on a damped bridge (zeta = 0.3): the Newmark response
     (forced.point_load_response) settles to the modal static solution
     sum_i W_i(x0) W_i(x) F / omega_i^2 (statics.static_deflection with the same modes)."""
-    from bvi_lib.forced import point_load_response
+    from bvi_lib.solve.forced import point_load_response
 
     with pytest.warns(UserWarning, match="zeta = 0.3 is far above"):       # heavy damping on purpose
         bridge = bvi.Bridge(spans=[18.0, 18.0], EI=3.2448e9, m=2052.0, zeta=0.3)
@@ -268,7 +268,7 @@ def test_compiled_mode_tables_are_bitwise_scipy(method, n_modes):
     scipy's CubicHermiteSpline per span (the former path): the same bits from __call__ (points in random order, every grid node,
     both sides of the inner support, the ends, slightly beyond) and from fill (axle tables: two axles
     3 m apart moving on; untouched off the bridge)."""
-    from bvi_lib.precompute import ModeTable
+    from bvi_lib.solve.precompute import ModeTable
     bridge = thesis.chapter3_bridge(settlement={0: 0.072})
     table = ModeTable(bvi.modal_analysis(bridge, n_modes, method))
     x = _awkward_points(bridge, table, np.random.default_rng(1))
@@ -289,10 +289,10 @@ def test_compiled_mode_tables_are_bitwise_scipy(method, n_modes):
 @pytest.mark.parametrize("road", [None, "B"])
 def test_compiled_road_tables_are_bitwise_scipy(road):
     """The road table (initial deflection + roughness, scalar values) against scipy per span."""
-    from bvi_lib.precompute import Precomputation
+    from bvi_lib.solve.precompute import Precomputation
     bridge = thesis.chapter3_bridge(settlement={0: 0.072})
     pre = Precomputation(bvi.modal_analysis(bridge, 4))
-    from bvi_lib.road import road_function
+    from bvi_lib.model.road import road_function
     table = pre.profile(road_function(None if road is None else bvi.RoadProfile(road, 36.0, seed=3), 36.0), "exact")
     x = _awkward_points(bridge, table, np.random.default_rng(2))
     u, du = table(x)

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import bvi_lib as bvi
-from bvi_lib.statics import beam_column_deflection
+from bvi_lib.model.statics import beam_column_deflection
 from conftest import EI_T21, M_T21, MO_T21, P_T21
 
 L = 18.0
@@ -176,14 +176,14 @@ def _graded_nodes(x0, x1, k, c, n_min):
 def _fe_static(bridge, q=0.0, Mo=0.0, settle=False, c=0.05, n_min=200):
     """Independent reference: Hermite-cubic FE statics of a continuous bridge.
 
-    Structure stiffness ``K - K_G`` of :func:`bvi_lib.fe.element_matrices`,
+    Structure stiffness ``K - K_G`` of :func:`bvi_lib.model.fe.element_matrices`,
     consistent load of a uniform `q`, end moments ``EI w'' = -Mo`` as the
     natural-boundary loads ``+Mo`` / ``-Mo`` on the end rotations, ``w``
     prescribed at the supports.  Returns the nodes and the nodal ``w``.
     """
     from scipy.sparse import coo_matrix
     from scipy.sparse.linalg import spsolve
-    from bvi_lib.fe import element_matrices
+    from bvi_lib.model.fe import element_matrices
 
     sup = bridge.supports
     k = np.sqrt(abs(bridge.P) / bridge.EI)

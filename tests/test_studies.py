@@ -1,4 +1,4 @@
-"""The chapter studies' typed results (bvi_lib.thesis.studies), the tables built
+"""The chapter studies' typed results (bvi_lib.studies.thesis.studies), the tables built
 from them (comparison_frame, table_4_3_cells) and the figures drawn from them."""
 import matplotlib
 
@@ -9,7 +9,7 @@ import pytest  # noqa: E402
 
 import bvi_lib as bvi  # noqa: E402
 from bvi_lib import reference, thesis  # noqa: E402
-from bvi_lib.thesis import figures  # noqa: E402
+from bvi_lib.studies.thesis import figures  # noqa: E402
 
 
 def test_chapter2_crossing_matches_a_direct_simulation():
@@ -258,7 +258,7 @@ def test_chapter4_figures(cheap):
 def test_thesis_axis_figure_and_true_axis_table_on_synthetic_spectra():
     """The figure draws the padded spectrum at label / (NFFT/N) and at the label; the true-axis
     table divides Table 4.3's printed peaks by NFFT/N (65536/60001 at 10 m/s, 32768/20001 at 30 m/s)."""
-    from bvi_lib.thesis import peaks
+    from bvi_lib.studies.thesis import peaks
     qc = _synthetic_quarter_car_spectra()
     assert qc.thesis_axis_factor(10.0) == pytest.approx(65536 / 60001)
     assert qc.thesis_axis_factor(30.0) == pytest.approx(32768 / 20001)
@@ -277,7 +277,7 @@ def test_thesis_axis_figure_and_true_axis_table_on_synthetic_spectra():
 def test_peak_causes_thesis_axis_variant_reads_the_padded_fft():
     """The undamped case 7 car (f_v = 10.07 Hz) at 30 m/s resonates at f_v; on the thesis's axis
     that bin is labelled round(f_v x NFFT dt) / (N dt) = 33 / 2.0001 = 16.50 Hz (closed form)."""
-    from bvi_lib.thesis import peaks
+    from bvi_lib.studies.thesis import peaks
     df = peaks.peak_causes(cases=(7,), speeds=(30.0,), variants=("as Table 4.2", "thesis axis"), seeds=range(2),
                            progress=False)
     fv = thesis.table_4_2_quarter_car(7).frequency_hz

@@ -1,4 +1,4 @@
-"""Sweep helper and disk cache (bvi_lib.cache): reuse, invalidation by parameters and by
+"""Sweep helper and disk cache (bvi_lib.infra.cache): reuse, invalidation by parameters and by
 code, exact keys, atomic writes and healing from unreadable files; the sweep store's pickle-free
 encoding, quarantine of planted files, full-disk and stale-temporary handling."""
 import os
@@ -138,7 +138,7 @@ def _fingerprint_of_copy(root):
     module is loaded from the copy's file, so it hashes the folders it finds next to itself."""
     import importlib.util
 
-    spec = importlib.util.spec_from_file_location("bvi_cache_copy", root / "bvi_lib" / "cache.py")
+    spec = importlib.util.spec_from_file_location("bvi_cache_copy", root / "bvi_lib" / "infra" / "cache.py")
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     return mod.code_fingerprint()
@@ -152,7 +152,7 @@ def test_code_fingerprint_follows_the_real_data_and_sources(tmp_path):
     import shutil
     from pathlib import Path
 
-    src = Path(cache.__file__).resolve().parent.parent
+    src = Path(cache.__file__).resolve().parents[2]
     shutil.copytree(src / "bvi_lib", tmp_path / "bvi_lib", ignore=shutil.ignore_patterns("__pycache__"))
     shutil.copytree(src / "data", tmp_path / "data")
     base = _fingerprint_of_copy(tmp_path)
@@ -163,7 +163,7 @@ def test_code_fingerprint_follows_the_real_data_and_sources(tmp_path):
     table.write_text(text[:digit] + str((int(text[digit]) + 1) % 10) + text[digit + 1:])
     data_changed = _fingerprint_of_copy(tmp_path)
     table.write_text(text)
-    source = tmp_path / "bvi_lib" / "vehicles.py"
+    source = tmp_path / "bvi_lib" / "model" / "vehicles.py"
     code = source.read_text()
     source.write_text(code + "\n# a comment is a change too\n")
     source_changed = _fingerprint_of_copy(tmp_path)
@@ -240,7 +240,7 @@ def test_storable_values_round_trip_exactly(tmp_path, value):
 
 def test_a_bvi_lib_dataclass_round_trips_and_foreign_classes_are_refused():
     from types import SimpleNamespace
-    from bvi_lib.thesis.studies import chapter3_crossing
+    from bvi_lib.studies.thesis.studies import chapter3_crossing
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)
         res = chapter3_crossing("Left", 30.0, None, dt=1e-3, x_if=[9.0])
@@ -256,7 +256,7 @@ def test_a_bvi_lib_dataclass_round_trips_and_foreign_classes_are_refused():
     with pytest.raises(ValueError, match="not a bvi_lib dataclass"):
         cache.from_storable({"t": "dataclass", "cls": ["os", "system"], "v": {}}, {})
     with pytest.raises(ValueError, match="not a bvi_lib dataclass"):
-        cache.from_storable({"t": "dataclass", "cls": ["bvi_lib.cache", "write_atomic"], "v": {}}, {})
+        cache.from_storable({"t": "dataclass", "cls": ["bvi_lib.infra.cache", "write_atomic"], "v": {}}, {})
 
 
 def crafted_pickle(marker) -> bytes:

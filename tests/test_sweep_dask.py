@@ -1,4 +1,4 @@
-"""The sweep engine on a real Dask cluster (bvi_lib.sweep, bvi_lib.cluster): identical results serial,
+"""The sweep engine on a real Dask cluster (bvi_lib.sweep, bvi_lib.infra.cluster): identical results serial,
 parallel and with other chunkings; per-point SeedSequences; resume after a killed run with nothing
 lost and no finished chunk recomputed; a failing point retried once and reported with its parameters;
 the BVI_DASK_SCHEDULER path against a separately started scheduler on 127.0.0.1.
@@ -20,7 +20,7 @@ import importlib
 
 from bvi_lib import cache
 
-sweep_module = importlib.import_module("bvi_lib.sweep")
+sweep_module = importlib.import_module("bvi_lib.infra.sweep")
 
 distributed = pytest.importorskip("distributed")
 
@@ -461,7 +461,7 @@ def test_chunk_plan_is_guided_and_covers_every_point_once():
     left, then smaller chunks (never below a quarter of the first) so the workers finish together --
     hand-computed for 400 points on 2 workers (chunk_size 25; the tail 19, 14, 11, 8, 7, 7 and the
     last 9 = 7 + the remainder 2, which alone would be a chunk below a quarter of the first)."""
-    from bvi_lib.sweep import chunk_plan, chunk_size
+    from bvi_lib.infra.sweep import chunk_plan, chunk_size
     assert chunk_plan(10, 2, 4) == [4, 4, 2]
     assert chunk_plan(400, 2) == [25] * 13 + [19, 14, 11, 8, 7, 7, 9]
     for n, w in ((1, 1), (7, 3), (1500, 2), (401, 4)):

@@ -1,6 +1,6 @@
 """Thesis frequency tables reproduced cell by cell (Tables 2.2, 3.1, 4.1).
 
-Tolerances (bvi_lib.thesis): exact/Abaqus columns against the converged FE
+Tolerances (bvi_lib.studies.thesis): exact/Abaqus columns against the converged FE
 reference within 0.1 %; the thesis's Ritz columns against the thesis's Ritz
 basis within 1 % (modes 1-6) / 3 % (modes 7-10).  Cells that cannot be
 matched are listed explicitly, each with the evidence in its note, so a

@@ -58,7 +58,7 @@ def test_non_positive_parameters_rejected(make, match):
 
 
 def test_not_a_vehicle():
-    from bvi_lib.vehicles import as_systems
+    from bvi_lib.model.vehicles import as_systems
     with pytest.raises(TypeError, match="not a vehicle"):
         as_systems([object()])
 
@@ -67,7 +67,7 @@ def test_thesis_half_car_geometry_is_the_table_3_2_fit():
     """s1, s2 (never printed) are the best of a grid fit to Table 3.2: the chosen
     geometry must beat its neighbours (wheelbase +-0.4 m, ratio 0.62/0.70)."""
     from bvi_lib import thesis
-    from bvi_lib.thesis import THESIS_S1, THESIS_S2
+    from bvi_lib.studies.thesis import THESIS_S1, THESIS_S2
     wb, ratio = THESIS_S1 + THESIS_S2, THESIS_S1 / (THESIS_S1 + THESIS_S2)
     rows = thesis.fit_half_car_geometry([wb - 0.4, wb, wb + 0.4], [0.62, ratio, 0.70])
     best = rows[0]
@@ -104,7 +104,7 @@ def test_rigid_bar_system_is_the_two_axle_bar_of_ref_21():
 
 
 def test_as_systems_takes_one_vehicle_or_a_list():
-    from bvi_lib.vehicles import as_systems
+    from bvi_lib.model.vehicles import as_systems
 
     q = bvi.QuarterCar(mv=1e3, kv=4e5)
     one = as_systems(q)
@@ -119,7 +119,7 @@ def test_quarter_car_and_moving_force_systems_written_out():
     car m z'' + c (z' - u') + k (z - u) = 0 is M = [[m]], C = [[c]], K = [[k]], one axle attached
     to z with a = [[1]] at offset 0, contact k and c, static load m g, body DOF 0; a moving force
     has no DOF (0 x 0 matrices, a of shape (1, 0)), one axle at offset 0 carrying P."""
-    from bvi_lib.bridge import G
+    from bvi_lib.model.bridge import G
 
     s = bvi.QuarterCar(1000.0, 4e5, 1e3).system()
     for got, want in ((s.M, [[1000.0]]), (s.C, [[1e3]]), (s.K, [[4e5]]), (s.a, [[1.0]]), (s.offsets, [0.0]),

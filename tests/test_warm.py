@@ -1,4 +1,4 @@
-"""Cold start: what ``import bvi_lib`` loads, and ``python3 -m bvi_lib warm`` (bvi_lib.warm).
+"""Cold start: what ``import bvi_lib`` loads, and ``python3 -m bvi_lib warm`` (bvi_lib.solve.warm).
 
 The reference for "nothing compiled twice" is numba's own accounting of each
 kernel's disk cache (``dispatcher.stats``): after ``warm`` has run once, a new
@@ -34,16 +34,16 @@ def test_import_loads_no_plotting_widgets_or_tables(tmp_path):
     out = _python("import sys, json, bvi_lib as bvi\n"
                   "heavy = ['matplotlib', 'pandas', 'ipywidgets', 'IPython', 'tqdm', 'dask']\n"
                   "loaded = [m for m in heavy if m in sys.modules]\n"
-                  "from bvi_lib.thesis import studies\n"
+                  "from bvi_lib.studies.thesis import studies\n"
                   "print(json.dumps({'loaded': loaded, 'sweep': callable(bvi.sweep) and bvi.sweep.__module__,\n"
                   "                  'half_car': type(bvi.thesis.half_car()).__name__,\n"
                   "                  'lazy': [bvi.thesis.chapter3_crossing.__name__, bvi.SweepResult.__name__,\n"
                   "                           bvi.plotting.__name__, bvi.identify.__name__]}))", tmp_path)
     got = json.loads(out)
     assert got["loaded"] == []
-    assert got["sweep"] == "bvi_lib.sweep"
+    assert got["sweep"] == "bvi_lib.infra.sweep"
     assert got["half_car"] == "HalfCar"
-    assert got["lazy"] == ["chapter3_crossing", "SweepResult", "bvi_lib.plotting", "bvi_lib.identify"]
+    assert got["lazy"] == ["chapter3_crossing", "SweepResult", "bvi_lib.infra.plotting", "bvi_lib.analysis.identify"]
 
 
 def test_unknown_attribute_is_an_attribute_error():
@@ -67,7 +67,7 @@ def test_after_warm_no_crossing_compiles(tmp_path):
     assert first.stdout.count("compiled and cached") == 3, first.stdout     # two kernels, the axle tables
     out = _python(
         "import json, warnings, bvi_lib as bvi\n"
-        "from bvi_lib.warm import KERNELS\n"
+        "from bvi_lib.solve.warm import KERNELS\n"
         "warnings.simplefilter('ignore')\n"
         "br = bvi.thesis.chapter3_bridge(settlement={0: 0.072})\n"
         "for scheme in ('coupled', 'iterative'):\n"

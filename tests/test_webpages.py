@@ -1,4 +1,4 @@
-"""Web pages (bvi_lib.webpages) and the command line's errors (bvi_lib.__main__): offline pages (local
+"""Web pages (bvi_lib.present.webpages) and the command line's errors (bvi_lib.__main__): offline pages (local
 MathJax), chapter titles, 0644 modes, link rewriting; a failed write names its path in one line, stale
 temporaries of a killed run are removed, a read-only output folder ends `reproduce` with an argparse-like
 line and no traceback."""

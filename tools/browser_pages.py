@@ -8,8 +8,8 @@ Used by ``tests/test_browser.py`` and by hand::
 What it does
 ------------
 - builds a site into a temporary folder from a copy of ``notebooks/`` (their
-  stored outputs; nothing is executed) with :func:`bvi_lib.api.write_api` and
-  :func:`bvi_lib.webpages.write_site` -- never into the repository;
+  stored outputs; nothing is executed) with :func:`bvi_lib.present.api.write_api` and
+  :func:`bvi_lib.present.webpages.write_site` -- never into the repository;
 - serves it with ``python3 -m http.server`` on 127.0.0.1 (a free port, its own
   process group, stopped by its pid: :func:`browser_panels.server`);
 - opens each page in Chromium (``/usr/bin/chromium``) where every request that
@@ -100,8 +100,8 @@ class PageCheck:
 def build_site(work: Path) -> Path:
     """Copy ``notebooks/`` to `work`, write the API reference and the pages from the stored outputs into
     ``work/output/html``; return that folder."""
-    from bvi_lib.api import write_api
-    from bvi_lib.webpages import write_site
+    from bvi_lib.present.api import write_api
+    from bvi_lib.present.webpages import write_site
 
     nbs = browser_panels.copy_notebooks(work) / "notebooks"
     out = work / "output"

@@ -7,7 +7,7 @@ What it does
 ------------
 - copies ``notebooks/`` and ``voila.json`` to a temporary folder and serves
   the dashboard from there with the command of ``python3 -m bvi_lib serve``
-  (:func:`bvi_lib.serve.voila_command`: Voilà, preheated kernels) on
+  (:func:`bvi_lib.app.serve.voila_command`: Voilà, preheated kernels) on
   127.0.0.1 and a free port, as its own process group; the server (and its
   kernels) is stopped by its own pid whatever happens, and the report says
   whether it is gone;
@@ -415,8 +415,8 @@ def run(students: int = 20, duration: float = 120.0, interval: float = 3.0, ramp
     pool_wait : float
         Pause after each warm-up visit, for the pool to refill.
     """
-    from bvi_lib.checks import check_int, check_real
-    from bvi_lib.serve import voila_command
+    from bvi_lib.infra.checks import check_int, check_real
+    from bvi_lib.app.serve import voila_command
 
     students = check_int("students", students, 0, MAX_STUDENTS)
     duration = check_real("duration", duration, 1.0, MAX_DURATION)

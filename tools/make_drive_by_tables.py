@@ -3,9 +3,9 @@
     python3 tools/make_drive_by_tables.py                  # all 18 tables, ~10 min of one core
     python3 tools/make_drive_by_tables.py --out /tmp/x.npz  # elsewhere
 
-Each table is made by the ordinary ``bvi_lib.identify.synthetic_likelihood`` with the panel's settings
-(``bvi_lib.drive_by.panel``: n_sims, seed, speeds, road classes, both hypotheses), so the file holds what the
-panel would compute itself; what is stored and how a stale file is detected: ``bvi_lib.drive_by.panel_tables``.
+Each table is made by the ordinary ``bvi_lib.analysis.identify.synthetic_likelihood`` with the panel's settings
+(``bvi_lib.studies.drive_by.panel``: n_sims, seed, speeds, road classes, both hypotheses), so the file holds what the
+panel would compute itself; what is stored and how a stale file is detected: ``bvi_lib.studies.drive_by.panel_tables``.
 The provenance (seeds, n_sims, git commit, code fingerprint, versions, machine, date, command) is stored in
 the file and printed.  Deterministic: the same code gives the same numbers.
 """
@@ -45,10 +45,10 @@ def main(argv=None) -> int:
     import numba
     import numpy as np
 
-    from bvi_lib.cache import code_fingerprint, save_atomic
-    from bvi_lib.drive_by import panel, panel_tables
-    from bvi_lib.drive_by.studies import HYPOTHESES, base_model
-    from bvi_lib.identify import synthetic_likelihood
+    from bvi_lib.infra.cache import code_fingerprint, save_atomic
+    from bvi_lib.studies.drive_by import panel, panel_tables
+    from bvi_lib.studies.drive_by.studies import HYPOTHESES, base_model
+    from bvi_lib.analysis.identify import synthetic_likelihood
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default=str(panel_tables.TABLES_PATH), help="the .npz to write")
@@ -67,7 +67,7 @@ def main(argv=None) -> int:
                     names.append(name)
                     print(f"{name}: {lik.coef.shape[1]} bands, {time.monotonic() - t:.0f} s", flush=True)
     dirty = bool(_git("status", "--porcelain", "--", "bvi_lib"))
-    prov = {"what": "synthetic likelihood tables of the drive-by panel (bvi_lib.drive_by.panel)",
+    prov = {"what": "synthetic likelihood tables of the drive-by panel (bvi_lib.studies.drive_by.panel)",
             "made_by": "python3 tools/make_drive_by_tables.py", "n_sims": panel.N_SIMS, "seed": panel.SEED,
             "seed_scheme": "synthetic_likelihood: sweep grid levels x sims, point i = level_index * n_sims + k "
                            "gets SeedSequence(seed).spawn()[i]",

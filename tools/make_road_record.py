@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 import bvi_lib as bvi
-from bvi_lib.road_record import write_csv
+from bvi_lib.model.road_record import write_csv
 
 LENGTH, DX, SEED, RESOLUTION = 80.0, 0.05, 2026, 1e-5
 OUT = Path(__file__).resolve().parent.parent / "data" / "roads" / "iso_b_record.csv"

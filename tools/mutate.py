@@ -53,6 +53,45 @@ CORE = {
     "identify": ["tests/test_identify.py"],
 }
 
+#: Each module's file below bvi_lib/, without .py (issue 23, tools/restructure.py).
+PATH = {
+    "checks": "infra/checks",
+    "cache": "infra/cache",
+    "lock": "infra/lock",
+    "cluster": "infra/cluster",
+    "sweep": "infra/sweep",
+    "plotting": "infra/plotting",
+    "panels": "infra/panels",
+    "tables": "infra/data_tables",
+    "bridge": "model/bridge",
+    "fe": "model/fe",
+    "admissible": "model/admissible",
+    "modal": "model/modal",
+    "statics": "model/statics",
+    "rigidity": "model/rigidity",
+    "vehicles": "model/vehicles",
+    "road": "model/road",
+    "road_features": "model/road_features",
+    "road_record": "model/road_record",
+    "hermite": "solve/hermite",
+    "newmark": "solve/newmark",
+    "precompute": "solve/precompute",
+    "simulate": "solve/simulate",
+    "metrics": "solve/metrics",
+    "forced": "solve/forced",
+    "reference": "solve/reference",
+    "warm": "solve/warm",
+    "contact": "analysis/contact",
+    "identify": "analysis/identify",
+    "exercises": "present/exercises",
+    "webpages": "present/webpages",
+    "api": "present/api",
+    "reproduce": "app/reproduce",
+    "report": "app/report",
+    "bench": "app/bench",
+    "serve": "app/serve",
+}
+
 
 def workspace(dest: Path, module: str, tests: list) -> Path:
     """A copy of the project in `dest` configured for mutating ``bvi_lib/<module>.py`` only."""
@@ -65,7 +104,7 @@ def workspace(dest: Path, module: str, tests: list) -> Path:
     quoted = ", ".join(f'"{t}"' for t in tests)
     text += ("\n[tool.mutmut]\n"
              'source_paths = ["bvi_lib/"]\n'
-             f'only_mutate = ["bvi_lib/{module}.py"]\n'
+             f'only_mutate = ["bvi_lib/{PATH[module]}.py"]\n'
              'also_copy = ["data/", "conftest.py"]\n'
              f"pytest_add_cli_args_test_selection = [{quoted}]\n"
              'pytest_add_cli_args = ["-x", "-q", "-p", "no:randomly"]\n'

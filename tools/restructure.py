@@ -312,7 +312,7 @@ def rewrite_notebook(text: str) -> tuple:
 
 # -- 4. files located through __file__ --------------------------------------------------------
 
-FILE_RE = re.compile(r"Path\(__file__\)\.resolve\(\)(?P<chain>(?:\.parent)+|\.parents\[(?P<n>\d+)\])")
+FILE_RE = re.compile(r"Path\(__file__\)\.resolve\(\)(?P<chain>\.parents\[(?P<n>\d+)\]|(?:\.parent(?!s))+)")
 
 
 def rewrite_file_depth(text: str, extra: int) -> tuple:

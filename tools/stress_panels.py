@@ -8,7 +8,7 @@ CellTimeoutError or as a run released only by the timeout) or ``fail``::
 
     python3 tools/stress_panels.py --runs 20 --load 2 notebooks/01-*.ipynb ...
     python3 tools/stress_panels.py --runs 40 --legacy-minimal      # the old `interactive` pattern
-    python3 tools/stress_panels.py --runs 40 --panel-minimal       # a bvi_lib.panels.Panel
+    python3 tools/stress_panels.py --runs 40 --panel-minimal       # a bvi_lib.infra.panels.Panel
 
 ``--panels live|static`` sets ``BVI_PANELS`` for the kernels: ``live``
 builds the ipywidgets panels inside the nbclient run (what Voilà does),
@@ -45,7 +45,7 @@ widgets.interactive(draw, a=widgets.FloatSlider(value=1.0, min=0.1, max=5.0, con
                     b=widgets.IntSlider(value=2, min=1, max=5, continuous_update=False))"""
 
 PANEL = """import numpy as np
-from bvi_lib.panels import Control, Panel, View
+from bvi_lib.infra.panels import Control, Panel, View
 
 class Sine(View):
     figsize = (5, 3)
@@ -98,7 +98,7 @@ def run_once(nb: Path, out: Path, timeout: float, parameters: dict) -> tuple:
         print(f"    {type(exc).__name__}: {str(exc)[:300]}", flush=True)
         return "fail", time.perf_counter() - t0
     elapsed = time.perf_counter() - t0
-    # nbclient's missed wake-up (see bvi_lib.panels) is released by the timeout: the reply was
+    # nbclient's missed wake-up (see bvi_lib.infra.panels) is released by the timeout: the reply was
     # there all along, so the run "succeeds" after waiting one full timeout -- still a stall.
     return ("stall" if elapsed >= timeout else "ok"), elapsed
 
@@ -111,7 +111,7 @@ def main(argv=None) -> int:
     ap.add_argument("--timeout", type=float, default=300.0, help="per-cell timeout in s (a stall)")
     ap.add_argument("--panels", choices=["live", "static"], default="live")
     ap.add_argument("--legacy-minimal", action="store_true", help="add the old ipywidgets.interactive notebook")
-    ap.add_argument("--panel-minimal", action="store_true", help="add a minimal bvi_lib.panels notebook")
+    ap.add_argument("--panel-minimal", action="store_true", help="add a minimal bvi_lib.infra.panels notebook")
     ap.add_argument("-p", nargs=2, action="append", default=[], metavar=("NAME", "VALUE"))
     args = ap.parse_args(argv)
     params = {k: ast.literal_eval(v) for k, v in args.p}

@@ -1,0 +1,13 @@
+"""Layer ``app`` of :mod:`bvi_lib`.
+
+The application: reproduce (the runner), the report, the bench, serving the dashboard.
+
+Its modules may import this layer and the layers below it only (tests/test_layers.py):
+
+- :mod:`.bench`
+- :mod:`.report`
+- :mod:`.reproduce`
+- :mod:`.serve`
+
+Nothing is imported here: each module is imported on its own first use.
+"""

@@ -1,0 +1,78 @@
+"""Serve the dashboard for a class: Voilà with a pool of preheated kernels (``python3 -m bvi_lib serve``).
+
+Why preheated kernels
+---------------------
+Plain Voilà starts a kernel and executes ``notebooks/dashboard.ipynb`` on every
+visit (import, three panels, their first states: 5-7 s quiet, minutes on a
+loaded machine).  With ``preheat_kernel`` Voilà keeps ``default_pool_size``
+kernels that have *already executed* the notebook; a visit takes one and is
+served its rendered page at once, and Voilà refills the pool behind it
+(``fill_delay`` later).  Chosen over a separate web app because the dashboard
+stays the notebook (the same panels, text and tests; nothing to keep in step)
+and every student keeps a kernel of their own (no state shared between
+students).  The price: one kernel process per student (memory, measured by
+``tools/loadtest.py``) and a refill of ~one notebook execution per visit, so
+a class arriving all at once faster than the pool refills waits for kernels.
+
+The settings are ``voila.json`` at the repository root (read by Voilà from its
+working folder, so ``python3 -m voila notebooks/dashboard.ipynb`` run there uses
+them too): preheating, the pool size, idle kernels culled after 2 h, and the
+interface bound to 127.0.0.1.  ``serve`` runs Voilà from the repository root
+with that file and replaces its own process by Voilà's (its pid is the
+server's; Ctrl-C stops it and its kernels).
+
+    python3 -m bvi_lib serve                    # http://127.0.0.1:8866/, pool of 4
+    python3 -m bvi_lib serve --pool 8 --port 8900
+    python3 -m bvi_lib serve --ip 0.0.0.0       # the class network: anyone who reaches it may use it
+"""
+from __future__ import annotations
+
+import ipaddress
+import os
+import sys
+from pathlib import Path
+
+from ..infra.checks import check_int
+
+ROOT = Path(__file__).resolve().parents[2]
+DASHBOARD = "notebooks/dashboard.ipynb"
+CONFIG = ROOT / "voila.json"
+DEFAULT_PORT = 8866
+
+
+def voila_command(port: int = DEFAULT_PORT, ip: str = "127.0.0.1", pool: int | None = None,
+                  notebook: str = DASHBOARD, python: str = sys.executable) -> list:
+    """The Voilà command line run from a folder holding ``voila.json`` (module docstring).
+
+    Parameters
+    ----------
+    port : int
+        1-65535.
+    ip : str
+        Address to bind (default the loopback interface).
+    pool : int, optional
+        Preheated kernels kept ready (default: ``voila.json``'s).
+    notebook : str
+        Path of the dashboard, relative to the working folder.
+    """
+    port = check_int("port", port, 1, 65535)
+    try:
+        ipaddress.ip_address(ip)
+    except ValueError:
+        raise ValueError(f"ip must be an IP address such as 127.0.0.1, got {ip!r}") from None
+    cmd = [python, "-m", "voila", notebook, "--no-browser", f"--port={port}", f"--Voila.ip={ip}"]
+    if pool is not None:
+        cmd.append(f"--VoilaConfiguration.default_pool_size={check_int('pool', pool, 1, 64)}")
+    return cmd
+
+
+def serve(port: int = DEFAULT_PORT, ip: str = "127.0.0.1", pool: int | None = None) -> None:
+    """Replace this process by Voilà serving the dashboard from the repository root (never returns)."""
+    cmd = voila_command(port, ip, pool)
+    if not ipaddress.ip_address(ip).is_loopback:
+        print(f"warning: serving on {ip}: without a token anyone who reaches this address can use the "
+              f"dashboard's kernels", file=sys.stderr)
+    print(f"serving {DASHBOARD} at http://{ip}:{port}/ (preheated kernels, {CONFIG.name}); the first visit is "
+          f"fast once Voila logs 'Kernel pool ... is filled'. Ctrl-C stops it.", file=sys.stderr, flush=True)
+    os.chdir(ROOT)
+    os.execv(cmd[0], cmd)

@@ -1,0 +1,534 @@
+"""Interactive panels (controls + one figure) that stay live and cannot stall a headless run.
+
+Why not ``ipywidgets.interact``
+-------------------------------
+``interact``/``interactive`` run their callback inside an ``Output`` widget
+that *captures* the callback's display messages (the kernel sets the
+widget's ``msg_id`` state and routes outputs to it).  Executed by nbclient
+(papermill, nbval's sibling tools, Voilà) that capture traffic arrives while
+the cell is still executing, and nbclient can then wait forever for the
+cell's reply (nbclient #312, nbconvert #2029, papermill #723): the project's
+``reproduce`` hung that way at the first live panel.
+
+A :class:`Panel` avoids the mechanism instead of racing it:
+
+- the numerics are a function ``compute(**values)`` (remembered per state),
+  the drawing a :class:`View` that makes its axes and artists once and sets
+  new data on them; the figure is rendered to PNG and shown in an
+  ``ipywidgets.Image`` -- an update is one state change of that widget,
+  never an output capture or a display message from a callback;
+- the default figure is drawn at *build* time, at top level of the cell, so
+  an exception fails the cell (papermill, nbval) instead of disappearing
+  into a callback; an exception during a later move is shown in the panel
+  in red and logged, and the controls stay usable;
+- headless (environment variable ``BVI_PANELS=static``, which ``python3 -m
+  bvi_lib reproduce`` and the test session set) :meth:`Panel.show` displays
+  the default figure as a static PNG and creates no widget at all, so the
+  stored notebooks hold no widget state and no comm traffic reaches nbclient.
+
+What makes a move fast (measured in Chromium, tools/browser_panels.py):
+the figure persists (layout computed once, artists updated with
+``set_data``), the PNG is an Agg draw plus a level-1 zlib encode (~40 ms
+instead of ~160 ms through ``savefig``), states are remembered, reference
+curves are computed once, and y limits move only when the data leave them
+or fill too little of them (:func:`steady_ylim`), so small moves leave the
+axes still and the previous state, drawn faintly, compares by eye.
+Controls without effect in a state are disabled (``inactive``).
+
+Every panel is tested at its default and at the extremes of each control
+(``Panel.cases``), and the live widget path by moving the controls
+in-process (tests/test_panels.py) and in a real browser (tests/test_browser.py).
+"""
+from __future__ import annotations
+
+import copy
+import io
+import math
+import os
+import sys
+import time
+import traceback
+from dataclasses import dataclass
+
+import ipywidgets as w
+import numpy as np
+from IPython.display import Image, Markdown, display
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from PIL import Image as PILImage
+
+from .checks import (check_array, check_bool, check_callable, check_choice, check_instance, check_int,
+                     check_keywords, check_real, check_text)
+
+#: Width of one control (label, slider track and readout).
+CONTROL_WIDTH = "28em"
+#: The status line's text before the first move: it holds the line's height from the start, so the
+#: figure does not jump when the first "redrawn in ..." appears.
+STATUS_IDLE = ("<span style='color:#888; font-size:85%'>move a control: the figure redraws when you "
+               "release it, the previous state faint</span>")
+
+#: Environment variable choosing how :meth:`Panel.show` renders: ``live``
+#: (default: ipywidgets) or ``static`` (a PNG of the default state).
+PANELS_ENV = "BVI_PANELS"
+
+
+def live_default() -> bool:
+    """True unless ``BVI_PANELS=static`` (headless runs)."""
+    mode = os.environ.get(PANELS_ENV, "live").strip().lower()
+    if mode not in ("live", "static"):
+        raise ValueError(f"{PANELS_ENV} must be 'live' or 'static', got {mode!r}")
+    return mode == "live"
+
+
+@dataclass(frozen=True)
+class Control:
+    """One control of a panel: a keyword of the draw function and its range.
+
+    Build with :meth:`slider`, :meth:`log` or :meth:`choice`.
+
+    Attributes
+    ----------
+    name : str
+        Keyword passed to ``draw``.
+    label : str
+        Text beside the control (with its unit).
+    default : int, float or str
+    kind : {"slider", "log", "choice"}
+    lo, hi, step : float
+        Range and step (``log``: of the value itself, stepped in decades).
+    options : tuple
+        The choices (``choice``).
+    fmt : str
+        Readout format of a slider (e.g. ``".3f"``).
+    help : str
+        What the control sets, in words (shown as its tooltip and in the panel's table of controls).
+    """
+
+    name: str
+    label: str
+    default: object
+    kind: str
+    lo: float = 0.0
+    hi: float = 0.0
+    step: float = 0.0
+    options: tuple = ()
+    fmt: str = ""
+    help: str = ""
+
+    def __post_init__(self):
+        check_text("name", self.name)
+        if not self.name.isidentifier():
+            raise ValueError(f"name must be a keyword of the compute function (an identifier), got {self.name!r}")
+        check_text("label", self.label, allow_empty=True)
+        check_text("fmt", self.fmt, allow_empty=True)
+        if self.kind not in ("slider", "log", "choice"):
+            raise ValueError(f"kind must be 'slider', 'log' or 'choice', got {self.kind!r}")
+        if self.kind == "choice":
+            if not self.options:
+                raise ValueError(f"control {self.name!r}: options must hold at least one choice")
+            if self.default not in self.options:
+                raise ValueError(f"control {self.name!r}: default {self.default!r} not in {self.options}")
+        else:
+            for what in ("default", "lo", "hi", "step"):
+                check_real(f"control {self.name!r}: {what}", getattr(self, what))
+            if not (self.lo < self.hi and self.step > 0):
+                raise ValueError(f"control {self.name!r}: need lo < hi and step > 0, "
+                                 f"got lo={self.lo!r}, hi={self.hi!r}, step={self.step!r}")
+            if not (self.lo <= self.default <= self.hi):
+                raise ValueError(f"control {self.name!r}: default {self.default!r} outside [{self.lo}, {self.hi}]")
+            if self.kind == "log" and self.lo <= 0:
+                raise ValueError(f"control {self.name!r}: a log slider needs lo > 0, got {self.lo!r}")
+
+    @classmethod
+    def slider(cls, name, label, default, lo, hi, step, fmt="", help="") -> "Control":
+        """Linear slider; integer-valued when default, lo, hi and step are ints."""
+        return cls(name, label, default, "slider", lo, hi, step, fmt=fmt, help=help)
+
+    @classmethod
+    def log(cls, name, label, default, lo, hi, decades_step=0.05, fmt=".3g", help="") -> "Control":
+        """Logarithmic slider from `lo` to `hi` (values, > 0), stepped in decades."""
+        return cls(name, label, default, "log", lo, hi, decades_step, fmt=fmt, help=help)
+
+    @classmethod
+    def choice(cls, name, label, default, options, help="") -> "Control":
+        """Drop-down list of `options`."""
+        return cls(name, label, default, "choice", options=tuple(options), help=help)
+
+    @property
+    def is_int(self) -> bool:
+        return self.kind == "slider" and all(isinstance(v, int) and not isinstance(v, bool)
+                                            for v in (self.default, self.lo, self.hi, self.step))
+
+    def describe(self) -> str:
+        """One line for a user: label, default and range (or options)."""
+        if self.kind == "choice":
+            return f"{self.label} {self.default} (one of {', '.join(map(str, self.options))})"
+        fmt = self.fmt or ("d" if self.is_int else "g")
+        rng = f"{self.lo:{fmt}}-{self.hi:{fmt}}"
+        step = f"{self.step:g} decades" if self.kind == "log" else f"{self.step:g}"
+        return f"{self.label} {self.default:{fmt}} ({rng}, step {step})"
+
+    def check(self, value):
+        """`value` if this control can take it (a choice among the options; a number in [lo, hi])."""
+        what = f"{self.name} ({self.label})" if self.label else self.name
+        if self.kind == "choice":
+            return check_choice(what, value, self.options)
+        if self.is_int:
+            return check_int(what, value, self.lo, self.hi)
+        return check_real(what, value, self.lo, self.hi)
+
+    def extremes(self) -> tuple:
+        """The values a test must try besides the default: both ends, or every option."""
+        return self.options if self.kind == "choice" else (self.lo, self.hi)
+
+    def widget(self):
+        """The ipywidgets control (``continuous_update=False``: redraw on release).
+
+        :data:`CONTROL_WIDTH` wide (the slider track about 250 px, not ipywidgets' ~110 px in a
+        two-column box), its :attr:`help` as tooltip.
+        """
+        style = {"description_width": "7em"}
+        common = {"description": self.label, "style": style, "tooltip": self.help or None,
+                  "layout": w.Layout(width=CONTROL_WIDTH)}
+        if self.kind == "choice":
+            return w.Dropdown(options=list(self.options), value=self.default, **common)
+        if self.kind == "log":
+            return w.FloatLogSlider(value=self.default, base=10, min=math.log10(self.lo), max=math.log10(self.hi),
+                                    step=self.step, readout_format=self.fmt or ".3g",
+                                    continuous_update=False, **common)
+        cls = w.IntSlider if self.is_int else w.FloatSlider
+        kw = {"readout_format": self.fmt} if self.fmt else {}
+        return cls(value=self.default, min=self.lo, max=self.hi, step=self.step,
+                   continuous_update=False, **common, **kw)
+
+
+class View:
+    """How a panel draws: axes and artists made once, data set on them per move.
+
+    Subclasses implement :meth:`setup` (create axes, empty lines, labels,
+    fixed x limits) and :meth:`update` (``set_data`` on the artists of
+    :meth:`setup`).  Updating artists of a persistent figure is several
+    times cheaper than drawing a new figure per move, and fixed limits let
+    two states be compared by eye.
+    """
+
+    figsize = (11.0, 3.4)
+
+    def setup(self, fig) -> None:                      # pragma: no cover - interface
+        raise NotImplementedError
+
+    def update(self, data, values: dict, previous) -> None:   # pragma: no cover - interface
+        """Show `data` for `values`; `previous` is ``(data, values)`` of the last state drawn, or None."""
+        raise NotImplementedError
+
+
+def steady_ylim(ax, *arrays, margin: float = 0.08, fill: float = 0.4) -> None:
+    """Set the y limits of `ax` for `arrays` (finite values), moving them as little as possible.
+
+    The limits stay as they are while the data fit inside and fill at least
+    `fill` of the height; otherwise they are fitted to the data (with a
+    `margin`).  Small moves of a control thus leave the axes still, so the
+    previous state and the new one compare by eye, while a large change
+    (another speed, another vehicle) never leaves the curves squashed flat.
+    """
+    check_real("margin", margin, 0.0)
+    check_real("fill", fill, 0.0, 1.0)
+    vals = [check_array(f"arrays[{i}]", a, ndim=None, finite=False).ravel() for i, a in enumerate(arrays)]
+    vals = [v[np.isfinite(v)] for v in vals]
+    vals = [v for v in vals if v.size]
+    if not vals:
+        return
+    lo, hi = min(v.min() for v in vals), max(v.max() for v in vals)
+    span = max(hi - lo, 1e-12 + 1e-3 * max(abs(lo), abs(hi)))
+    if getattr(ax, "_bvi_steady", False):
+        cur_lo, cur_hi = ax.get_ylim()
+        if cur_lo <= lo and hi <= cur_hi and span >= fill * (cur_hi - cur_lo):
+            return
+    ax.set_ylim(lo - margin * span, hi + margin * span)
+    ax._bvi_steady = True
+
+
+class Panel:
+    """Controls and a figure: ``compute(**values)`` gives the data, a :class:`View` shows it.
+
+    Parameters
+    ----------
+    compute : callable (**values) -> data
+        The numerics (simulations), one keyword per control.  Results are
+        kept for the last `memory` states, so returning to a state is
+        immediate.
+    view : View
+        Draws `data` on a persistent figure (see :class:`View`).
+    controls : sequence of Control
+    inactive : callable (values) -> set of str, optional
+        Controls that have no effect in a state (e.g. the road seed on a
+        smooth road): shown disabled, and left out of the memory key.
+    dpi : float
+        Resolution of the image shown.
+    name : str
+        CSS class ``bvi-panel-<name>`` of the live panel (for browser tests).
+    memory : int
+        States remembered.
+    fixed : dict, optional
+        Values of compute/view keywords that have no control (a smaller
+        panel of a larger one).
+    prefetch : bool
+        Whether the first :meth:`render` also computes the state at both
+        ends of every control (:meth:`cases`; default True).  False for a
+        panel whose states cost seconds (the drive-by panel): it opens with
+        its default state only.
+
+    Notes
+    -----
+    Redraw path of a move: ``compute`` (memoised), ``view.update`` on the
+    persistent figure (layout computed once, at the first draw) and a PNG
+    written with fast compression; the status line says "computing..."
+    meanwhile and the time taken afterwards.
+    """
+
+    def __init__(self, compute, view, controls, inactive=None, dpi=90, name="panel", memory=64, fixed=None,
+                 prefetch=True):
+        check_callable("compute", compute, "(keyword per control -> data)")
+        check_instance("view", view, View, "(a subclass of bvi_lib.infra.panels.View)")
+        if isinstance(controls, (str, bytes, dict)) or not hasattr(controls, "__iter__"):
+            raise TypeError(f"controls must be a list of Control, got {type(controls).__name__}")
+        controls = tuple(controls)
+        for i, c in enumerate(controls):
+            check_instance(f"controls[{i}]", c, Control, "(Control.slider, .log or .choice)")
+        if not controls:
+            raise ValueError("controls must hold at least one Control")
+        if fixed is not None and not isinstance(fixed, dict):
+            raise TypeError(f"fixed must be a dict {{keyword: value}} or None, got {type(fixed).__name__}")
+        if inactive is not None:
+            check_callable("inactive", inactive, "(values -> set of control names)")
+        self.compute, self.view = compute, view
+        self.prefetch = check_bool("prefetch", prefetch)
+        self.fixed = dict(fixed or {})
+        self.controls = controls
+        names = [c.name for c in self.controls]
+        if len(set(names)) != len(names):
+            raise ValueError(f"control names must be unique, got {names}")
+        check_keywords("compute", compute, names + [k for k in self.fixed if k not in names])
+        self.inactive = inactive or (lambda values: set())
+        self.dpi = check_real("dpi", dpi, 0.0, 1000.0, lo_open=True)
+        self.name = check_text("name", name)
+        self.memory = check_int("memory (states remembered)", memory, 1)
+        self._memo = {}
+        self._fig = None
+        self._background = None
+        self._previous = None
+        self._box = None
+        self._image = self._status = None
+        self._widgets = {}
+        self._error = ""
+        self.last_redraw_s = float("nan")
+
+    # --- computing and drawing (used by the notebooks, the tests and the widgets) -----
+    @property
+    def defaults(self) -> dict:
+        return {c.name: c.default for c in self.controls}
+
+    def _values(self, values) -> dict:
+        unknown = set(values) - set(self.defaults) - set(self.fixed)
+        if unknown:
+            raise TypeError(f"unknown panel control(s) {sorted(unknown)}; controls: {sorted(self.defaults)}")
+        controls = {c.name: c for c in self.controls}
+        values = {k: controls[k].check(v) if k in controls else v for k, v in values.items()}
+        return {**self.fixed, **self.defaults, **values}
+
+    def data(self, **values):
+        """``compute`` for `values` (missing controls at their defaults), remembered."""
+        values = self._values(values)
+        off = self.inactive(values)
+        key = tuple((k, v) for k, v in sorted(values.items()) if k not in off)
+        if key not in self._memo:
+            if len(self._memo) >= self.memory:
+                self._memo.pop(next(iter(self._memo)))
+            self._memo[key] = self.compute(**values)
+        return self._memo[key]
+
+    def figure(self, **values):
+        """A new figure of the state `values` (no previous state drawn)."""
+        values = self._values(values)
+        fig = Figure(figsize=self.view.figsize, dpi=self.dpi, layout="constrained")
+        view = copy.copy(self.view)                    # its own artists: a live panel on screen is not touched
+        view.setup(fig)
+        view.update(self.data(**values), values, None)
+        return fig
+
+    def png(self, **values) -> bytes:
+        """PNG bytes of :meth:`figure`."""
+        return _png(self.figure(**values), self.dpi)
+
+    def cases(self) -> list:
+        """The default state and every control at each of its extremes (test matrix)."""
+        out = [{}]
+        for c in self.controls:
+            out += [{c.name: v} for v in c.extremes() if v != c.default]
+        return out
+
+    def render(self, **values) -> bytes:
+        """PNG of `values` on the persistent figure, with the previous state faint.
+
+        The first call also computes the state at both ends of every control
+        (:meth:`cases`, remembered; unless ``prefetch=False``), so moving to an end is immediate.  Blitted: the static part of the
+        figure (axes, ticks, labels, grid) is drawn once and kept as a bitmap; a move redraws only the data lines,
+        legends and titles over it.  The static part is drawn again when the
+        view changed the axes limits (then with a fresh layout, for wider tick
+        labels).
+        """
+        values = self._values(values)
+        data = self.data(**values)
+        if self._fig is None:
+            self._fig = Figure(figsize=self.view.figsize, dpi=self.dpi, layout="constrained")
+            FigureCanvasAgg(self._fig)
+            self.view.setup(self._fig)
+            for case in self.cases() if self.prefetch else ():   # the ends of every control: instant later
+                self.data(**case)
+            self.view.update(data, values, None)
+            self._previous = (data, values)
+            return self._blit(relayout=True)
+        limits = self._limits()
+        self.view.update(data, values, self._previous)
+        self._previous = (data, values)
+        return self._blit(relayout=limits != self._limits())
+
+    def _limits(self):
+        return [(ax.get_xlim(), ax.get_ylim()) for ax in self._fig.axes]
+
+    def _dynamic(self) -> list:
+        """What changes from move to move: lines, collections, legends, titles."""
+        out = []
+        for ax in self._fig.axes:
+            out += list(ax.lines) + list(ax.collections) + [ax.title]
+            if ax.get_legend() is not None:
+                out.append(ax.get_legend())
+        return out + list(self._fig.legends)
+
+    def _blit(self, relayout: bool) -> bytes:
+        fig, canvas = self._fig, self._fig.canvas
+        dynamic = self._dynamic()
+        for a in dynamic:
+            a.set_animated(True)
+        if relayout or self._background is None:
+            fig.set_layout_engine("constrained")
+            canvas.draw()                              # static part only (dynamic artists are animated)
+            fig.set_layout_engine("none")
+            self._background = canvas.copy_from_bbox(fig.bbox)
+        else:
+            canvas.restore_region(self._background)
+        for a in dynamic:
+            fig.draw_artist(a)
+        return _encode(canvas)
+
+    # --- widgets ---------------------------------------------------------------
+    def widget(self):
+        """The live panel (built once): controls, status line and image."""
+        if self._box is None:
+            png = self.render()                       # at top level: an error fails the cell
+            width = int(round(self.view.figsize[0] * self.dpi))            # shown at its own size, never upscaled
+            self._image = w.Image(value=png, format="png", width=str(width), layout=w.Layout(max_width="100%"))
+            self._status = w.HTML(value=STATUS_IDLE, layout=w.Layout(min_height="1.8em"))
+            self._widgets = {c.name: c.widget() for c in self.controls}
+            for wid in self._widgets.values():
+                wid.observe(self._on_change, names="value")
+            self._apply_inactive({**self.fixed, **self.defaults})
+            ctl = list(self._widgets.values())
+            half = (len(ctl) + 1) // 2
+            self._box = w.VBox([w.HBox([w.VBox(ctl[:half]), w.VBox(ctl[half:])]), self._status, self._image])
+            self._box.add_class("bvi-panel")
+            self._box.add_class(f"bvi-panel-{self.name}")
+        return self._box
+
+    @property
+    def values(self) -> dict:
+        """Current control values (defaults before the widget is built)."""
+        if self._box is None:
+            return {**self.fixed, **self.defaults}
+        return {**self.fixed, **{n: wid.value for n, wid in self._widgets.items()}}
+
+    @property
+    def error(self) -> str:
+        """Text of the last redraw error shown in the panel ('' if none)."""
+        return self._error
+
+    def say(self, text: str) -> None:
+        """Tell the user what a long computation is doing: the live panel's status line, and stderr
+        (seen in the notebook while the panel is being built, and in the server's log)."""
+        print(text, file=sys.stderr, flush=True)
+        if self._status is not None:
+            self._status.value = f"<span style='color:#555'><i>{_escape(text)}</i></span>"
+
+    def _apply_inactive(self, values):
+        off = self.inactive(values)
+        for n, wid in self._widgets.items():
+            wid.disabled = n in off
+
+    def _on_change(self, change=None):
+        self._status.value = "<span style='color:#555'><i>computing&hellip;</i></span>"
+        t0 = time.perf_counter()
+        values = self.values
+        try:
+            self._apply_inactive(values)
+            self._image.value = self.render(**values)
+        except Exception:                              # noqa: BLE001 - shown, logged, panel stays usable
+            self._error = traceback.format_exc()
+            self._status.value = ("<pre style='color:#b00020; white-space:pre-wrap'>redraw failed:\n"
+                                  + _escape(self._error) + "</pre>")
+            print(self._error, file=sys.stderr)
+        else:
+            self._error = ""
+            self.last_redraw_s = time.perf_counter() - t0
+            self._status.value = (f"<span style='color:#888; font-size:85%'>redrawn in "
+                                  f"{1e3 * self.last_redraw_s:.0f} ms (previous state faint where it compares)</span>")
+
+    def show(self, live: bool | None = None):
+        """Display the panel: live widgets, or (headless) a static PNG of the default state.
+
+        Parameters
+        ----------
+        live : bool, optional
+            Default from the environment (:func:`live_default`).
+        """
+        if live is None:
+            live = live_default()
+        check_bool("live", live)
+        if live:
+            display(self.widget())
+            display(Markdown(self.controls_table()))
+        else:
+            display(Image(data=self.png()))
+            display(Markdown("*Static view of the default state; open the notebook in "
+                             "JupyterLab or Voilà to move the controls.*\n\n" + self.controls_table()))
+
+    def controls_table(self) -> str:
+        """A Markdown table of the controls: label, what it sets, range."""
+        rows = ["| control | what it sets | default (range) |", "|---|---|---|"]
+        for c in self.controls:
+            rng = c.describe()[len(c.label):].strip()
+            rows.append(f"| {c.label} | {c.help or '-'} | {rng} |")
+        return "\n".join(rows)
+
+
+def _png(fig, dpi) -> bytes:
+    """PNG of `fig` at its own dpi: Agg draw of the figure as laid out, fast zlib level.
+
+    About 4x faster than ``savefig`` (which re-creates the canvas and
+    recomputes the bounding boxes on every call): ~35 ms draw + ~6 ms encode
+    for a two-axes panel.
+    """
+    if not isinstance(fig.canvas, FigureCanvasAgg):
+        FigureCanvasAgg(fig)
+    fig.canvas.draw()
+    return _encode(fig.canvas)
+
+
+def _encode(canvas) -> bytes:
+    rgb = np.asarray(canvas.buffer_rgba())[..., :3]
+    buf = io.BytesIO()
+    PILImage.fromarray(rgb).save(buf, format="PNG", compress_level=1)
+    return buf.getvalue()
+
+
+def _escape(text: str) -> str:
+    return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
