@@ -28,7 +28,11 @@ from pathlib import Path
 
 import numpy as np
 
+from ..infra.cache import write_atomic
 from ..infra.checks import check_int, check_number, check_real
+
+#: Mode of report.json / report.md (readable by a server running as another user, as before).
+REPORT_MODE = 0o644
 
 REPORT_ENV = "BVI_REPORT_FILE"
 
@@ -93,6 +97,8 @@ def compare(source: str, item: str, thesis: float, reproduced: float,
     path = os.environ.get(REPORT_ENV)
     if path:
         try:
+            # Not write_atomic: several notebook kernels append to one items file, and one
+            # O_APPEND write of one line is atomic, a rewrite-and-rename would lose items.
             with open(path, "a", encoding="utf-8") as fh:
                 fh.write(json.dumps(entry) + "\n")
         except OSError as exc:
@@ -159,7 +165,9 @@ def write_report(items: list, out_dir) -> tuple:
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     jpath, mpath = out / "report.json", out / "report.md"
-    jpath.write_text(json.dumps({"items": items}, indent=1), encoding="utf-8")
+    kept = "the previous report, if any, is unchanged; free space or choose another --output"
+    write_atomic(jpath, lambda fh: fh.write(json.dumps({"items": items}, indent=1).encode("utf-8")),
+                 kept=kept, mode=REPORT_MODE)
     lines = ["# Reproduction report", "", *headline(items)]
     by_source = {}
     for it in items:
@@ -174,5 +182,5 @@ def write_report(items: list, out_dir) -> tuple:
                          f"{100 * i.get('rel_error', float('nan')):.3g} % | {100 * i['tolerance']:.3g} % | "
                          f"{'yes' if i['within'] else '**no**'} | {i['note']} |")
         lines.append("")
-    mpath.write_text("\n".join(lines), encoding="utf-8")
+    write_atomic(mpath, lambda fh: fh.write("\n".join(lines).encode("utf-8")), kept=kept, mode=REPORT_MODE)
     return jpath, mpath

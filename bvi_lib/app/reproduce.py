@@ -54,7 +54,6 @@ from __future__ import annotations
 import json
 import multiprocessing
 import os
-import shutil
 import sys
 import time
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
@@ -66,6 +65,7 @@ import papermill as pm
 from nbclient.exceptions import CellTimeoutError, DeadKernelError
 
 from ..infra import cluster
+from ..infra.cache import write_atomic
 from ..present.api import write_api
 from ..infra.checks import check_bool, check_int, check_path, check_text
 from ..infra.lock import LockTimeout, folder_lock
@@ -224,7 +224,9 @@ def _strip_saved(out_nb: Path) -> None:
     if not out_nb.exists():
         return
     try:
-        nbformat.write(strip_widgets(nbformat.read(str(out_nb), as_version=4)), str(out_nb))
+        text = nbformat.writes(strip_widgets(nbformat.read(str(out_nb), as_version=4)))
+        text += "" if text.endswith("\n") else "\n"                   # as nbformat.write
+        write_atomic(out_nb, lambda fh: fh.write(text.encode("utf-8")), mode=out_nb.stat().st_mode & 0o777)
     except Exception as exc:                           # noqa: BLE001 - a partial copy of a failed run
         print(f"    note: could not clean {out_nb.name} ({type(exc).__name__}: {exc})", file=sys.stderr)
 
@@ -367,7 +369,9 @@ def _run_locked(nb_dir: Path, out: Path, out_dir, only, parameters, timeout, in_
         else:
             print(f"[{i}/{len(notebooks)}] {nb.name}: ok ({seconds:.1f} s)", flush=True)
             if in_place:
-                shutil.copyfile(out_nb, nb)
+                data = out_nb.read_bytes()          # atomic: a stored notebook is never half-written
+                write_atomic(nb, lambda fh: fh.write(data), mode=nb.stat().st_mode & 0o777,
+                             kept="the stored notebook is unchanged")
 
     if n_jobs == 1:
         for i, (nb, out_nb, params, env) in enumerate(jobs, 1):

@@ -122,7 +122,7 @@ def copy_assets(site) -> Path:
     shutil.rmtree(tmp, ignore_errors=True)
     try:
         shutil.copytree(src, tmp, ignore=shutil.ignore_patterns("__pycache__"))
-        (tmp / ".source").write_text(source, encoding="utf-8")
+        write_atomic(tmp / ".source", lambda fh: fh.write(source.encode("utf-8")), mode=FILE_MODE)
         _publish_tree(tmp)
         if dest.exists():
             gone = site / f".{MATHJAX_DIR}.{os.getpid()}.old.tmpdir"
