@@ -17,12 +17,19 @@ from bvi_lib.studies.thesis import peaks  # noqa: E402
 SMALL_TABLE = np.arange(0.0, 141.0, 35.0)
 
 
-def test_frequency_table_signs_and_euler_load():
-    t = drive_by.frequency_table([0, 100])
+def test_hypothesis_frequencies_signs_and_euler_load():
+    t = drive_by.hypothesis_frequencies([0, 100])
     assert t.loc[0, "effective: f1 [Hz]"] == t.loc[0, "geometric: f1 [Hz]"]          # same bridge at 0 %
     assert t.loc[100, "effective: f1 [Hz]"] > t.loc[0, "effective: f1 [Hz]"]          # EI_e stiffens
     assert t.loc[100, "geometric: f1 [Hz]"] < t.loc[0, "geometric: f1 [Hz]"]          # compression softens
     assert t.loc[100, "P/P_cr"] == pytest.approx(8.0e6 / (np.pi**2 * 5.6e9 / 30.0**2), abs=5e-5)   # shown to 4 decimals
+
+
+def test_old_frequency_table_name_is_the_same_function():
+    """Issue 23: the drive-by ``frequency_table`` (renamed, it clashed with thesis.frequency_table) stays
+    importable under its old name, for notebook 04's stored source, as the very same function."""
+    assert drive_by.frequency_table is drive_by.hypothesis_frequencies
+    assert "hypothesis_frequencies" in drive_by.__all__
 
 
 @pytest.mark.slow

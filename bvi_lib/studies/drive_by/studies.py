@@ -284,8 +284,11 @@ def budget(cache_dir=None, hypotheses=HYPOTHESES, factors=None, n_truths: int = 
                         ).set_index(["hypothesis", "factor", "value"])
 
 
-def frequency_table(levels=(0, 50, 100, 140)) -> pd.DataFrame:
-    """f1, f2 (Hz) of the chapter-4 bridge under both hypotheses, and P / P_cr of one span.
+def hypothesis_frequencies(levels=(0, 50, 100, 140)) -> pd.DataFrame:
+    """f1, f2 (Hz) of the chapter-4 bridge under both hypotheses, and P / P_cr of one span, per prestress level.
+
+    (Named ``frequency_table`` before issue 23, a name that clashed with
+    :func:`bvi_lib.studies.thesis.frequency_table`, the cell-by-cell comparison with Tables 2.2/3.1/4.1.)
 
     Returns
     -------
@@ -302,6 +305,12 @@ def frequency_table(levels=(0, 50, 100, 140)) -> pd.DataFrame:
             row[f"{h}: f1 [Hz]"], row[f"{h}: f2 [Hz]"] = round(float(f[0]), 3), round(float(f[1]), 3)
         rows.append(row)
     return pd.DataFrame(rows).set_index("level [%]").round({"P/P_cr": 4})
+
+
+#: Deprecated alias of :func:`hypothesis_frequencies` (the old name, kept because the stored source of
+#: notebooks/04-drive-by-identification.ipynb calls ``drive_by.frequency_table``); silent, so the
+#: notebook's stored outputs do not change.  New code: :func:`hypothesis_frequencies`.
+frequency_table = hypothesis_frequencies
 
 
 def line_frequencies(model: PassModel) -> np.ndarray:
@@ -408,5 +417,5 @@ def approach_demo(approach: float = 60.0, seeds=range(40), speed: float = 10.0, 
 
 
 __all__ = ["HYPOTHESES", "LEVELS", "BUDGET_FACTORS", "Calibration", "base_model", "bridge_map", "road_map",
-           "calibrate", "cached_calibration", "budget", "frequency_table", "line_frequencies", "information", "information_share", "yang_demo",
+           "calibrate", "cached_calibration", "budget", "hypothesis_frequencies", "frequency_table", "line_frequencies", "information", "information_share", "yang_demo",
            "approach_demo"]
