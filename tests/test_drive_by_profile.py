@@ -126,10 +126,10 @@ def _synthetic_tables(basis, road, lines, K, edges, n_bridge=400, n_approach=300
 
 
 def test_hartlap_factor_hand_computed():
-    assert posterior._hartlap(10, 3) == pytest.approx(10 / 6)
-    assert posterior._hartlap(40, 9) == pytest.approx(40 / 30)
+    assert posterior.hartlap_factor(10, 3) == pytest.approx(10 / 6)
+    assert posterior.hartlap_factor(40, 9) == pytest.approx(40 / 30)
     with pytest.raises(ValueError, match="n_road"):
-        posterior._hartlap(5, 4)
+        posterior.hartlap_factor(5, 4)
 
 
 def test_road_covariance_is_pooled_and_hartlap_scaled():
@@ -175,7 +175,7 @@ def test_settlement_integral_matches_quadrature():
     """The closed-form log of int_0^S exp(-a s^2 / 2 + b s) ds against scipy's quad."""
     for a, b, S in ((4e6, 3e3, 0.02), (1e5, -200.0, 0.05), (2e8, 1e6, 0.01), (50.0, 2.0, 0.1)):
         mu, rs = b / a, np.sqrt(a)
-        closed = b**2 / (2 * a) + 0.5 * np.log(2 * np.pi / a) + posterior._log_ndtr_diff(-mu * rs, (S - mu) * rs)
+        closed = b**2 / (2 * a) + 0.5 * np.log(2 * np.pi / a) + posterior.log_ndtr_diff(-mu * rs, (S - mu) * rs)
         shift = max(0.0, min(mu, S))
         val, _ = integrate.quad(lambda s: np.exp(-0.5 * a * (s**2 - shift**2) + b * (s - shift)), 0, S,
                                 points=[shift], epsabs=0, epsrel=1e-10, limit=200)

@@ -37,7 +37,7 @@ ALLOWED = {
     ("infra/sweep.py", "ChunkStore.quarantine", "replace"): "moves an unreadable chunk aside (a rename, "
                                                             "no bytes written)",
     ("infra/sweep.py", "_execute", "save"): "ChunkStore.save, which writes through write_atomic",
-    ("infra/panels.py", "_encode", "save"): "PIL writes into an in-memory BytesIO, not a file",
+    ("infra/panels.py", "encode_png", "save"): "PIL writes into an in-memory BytesIO, not a file",
     ("app/report.py", "compare", "open"): "append of one JSON line to the items file that several notebook "
                                          "kernels share; one O_APPEND write is atomic, a rewrite would lose items",
     ("app/bench.py", "cold_start_section", "copytree"): "a scratch copy of the package in a TemporaryDirectory",

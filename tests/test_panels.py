@@ -72,10 +72,10 @@ def test_widget_redraws_on_change_and_has_no_output_widget():
 
     panel = _toy()
     box = panel.widget()
-    first = panel._image.value
+    first = panel.image.value
     assert bytes(first).startswith(b"\x89PNG")
-    panel._widgets["a"].value = 2.0
-    assert panel._image.value != first and panel.error == ""
+    panel.widgets["a"].value = 2.0
+    assert panel.image.value != first and panel.error == ""
     assert panel.values == {"a": 2.0, "kind": "p"}
 
     def walk(widget):
@@ -88,13 +88,13 @@ def test_widget_redraws_on_change_and_has_no_output_widget():
 def test_redraw_error_is_shown_not_raised_and_panel_recovers(capsys):
     panel = _toy(fail_at=1.5)                          # fails inside the range, not at an end
     panel.widget()
-    good = panel._image.value
-    panel._widgets["a"].value = 1.5                    # raises inside compute
-    assert "too large" in panel.error and "redraw failed" in panel._status.value
-    assert panel._image.value == good                  # the last good figure stays
+    good = panel.image.value
+    panel.widgets["a"].value = 1.5                    # raises inside compute
+    assert "too large" in panel.error and "redraw failed" in panel.status.value
+    assert panel.image.value == good                  # the last good figure stays
     assert "too large" in capsys.readouterr().err      # and it is logged
-    panel._widgets["a"].value = 0.5
-    assert panel.error == "" and "redraw failed" not in panel._status.value and "redrawn in" in panel._status.value
+    panel.widgets["a"].value = 0.5
+    assert panel.error == "" and "redraw failed" not in panel.status.value and "redrawn in" in panel.status.value
 
 
 def test_build_time_error_raises():
@@ -114,22 +114,22 @@ def test_states_are_remembered_and_the_previous_state_is_drawn_faintly():
     panel.widget()
     assert sorted(calls) == sorted([(1.0, "p"), (0.0, "p"), (2.0, "p"), (1.0, "q")])
     n = len(calls)
-    panel._widgets["a"].value = 2.0
-    panel._widgets["a"].value = 1.0                    # both remembered: nothing computed again
-    panel._widgets["a"].value = 1.5                    # a new state: computed once
+    panel.widgets["a"].value = 2.0
+    panel.widgets["a"].value = 1.0                    # both remembered: nothing computed again
+    panel.widgets["a"].value = 1.5                    # a new state: computed once
     assert calls[n:] == [(1.5, "p")]
     assert list(panel.view.prev.get_ydata()) == [0, 1.0] and list(panel.view.cur.get_ydata()) == [0, 1.5]
-    assert "redrawn in" in panel._status.value
+    assert "redrawn in" in panel.status.value
 
 
 def test_inactive_controls_are_left_out_of_the_memory_key():
     calls = []
     panel = _toy(calls=calls)
     panel.widget()
-    panel._widgets["kind"].value = "q"
+    panel.widgets["kind"].value = "q"
     n = len(calls)
-    panel._widgets["a"].value = 0.5                    # no effect with kind q: the remembered state is shown
-    panel._widgets["a"].value = 2.0
+    panel.widgets["a"].value = 0.5                    # no effect with kind q: the remembered state is shown
+    panel.widgets["a"].value = 2.0
     assert calls[n:] == [] and list(panel.view.cur.get_ydata()) == [0, 3.0]
 
 
@@ -142,17 +142,17 @@ def _pixels(png):
 
 def test_blitted_image_equals_a_full_redraw():
     """After moves, the blitted PNG (static bitmap + redrawn lines) matches a full draw of the same figure."""
-    from bvi_lib.infra.panels import _encode
+    from bvi_lib.infra.panels import encode_png
     panel = _toy()
     panel.render()
     panel.render(a=1.5)
-    lim = panel._fig.axes[0].get_ylim()
+    lim = panel.live_figure.axes[0].get_ylim()
     blit = panel.render(a=1.0)                         # inside the limits: drawn by blitting, not a full redraw
-    assert panel._fig.axes[0].get_ylim() == lim
-    for a in panel._dynamic():
+    assert panel.live_figure.axes[0].get_ylim() == lim
+    for a in panel.dynamic_artists():
         a.set_animated(False)
-    panel._fig.canvas.draw()
-    full = _encode(panel._fig.canvas)
+    panel.live_figure.canvas.draw()
+    full = encode_png(panel.live_figure.canvas)
     diff = np.abs(_pixels(blit) - _pixels(full)).max(axis=2) > 24
     assert diff.mean() < 0.002, f"{diff.sum()} pixels differ"
     assert (np.abs(_pixels(blit) - _pixels(panel.render(a=2.0))).max(axis=2) > 24).sum() > 20   # a move changes pixels
@@ -163,10 +163,10 @@ def test_figure_does_not_freeze_the_live_panel():
     panel = _toy()
     panel.widget()
     panel.figure(a=0.0)
-    before = panel._image.value
-    panel._widgets["a"].value = 2.0
-    assert list(panel.view.cur.get_ydata()) == [0, 2.0] and panel.view.cur.figure is panel._fig
-    assert panel._image.value != before
+    before = panel.image.value
+    panel.widgets["a"].value = 2.0
+    assert list(panel.view.cur.get_ydata()) == [0, 2.0] and panel.view.cur.figure is panel.live_figure
+    assert panel.image.value != before
 
 
 def test_steady_limits_keep_still_for_small_changes_and_refit_for_large_ones():
@@ -189,7 +189,7 @@ def test_live_chapter_panels_open_with_the_default_filling_the_axes():
     for make in CHAPTER_PANELS.values():
         panel = make()
         panel.widget()
-        for ax in panel._fig.axes:
+        for ax in panel.live_figure.axes:
             ys = [np.asarray(ln.get_ydata(), float) for ln in ax.get_lines() if len(ln.get_ydata())]
             ys = np.concatenate([y[np.isfinite(y)] for y in ys])
             lo, hi = ax.get_ylim()
@@ -205,10 +205,10 @@ def test_build_time_error_at_an_end_of_a_control_raises():
 def test_controls_without_effect_are_disabled():
     panel = _toy()
     panel.widget()
-    panel._widgets["kind"].value = "q"
-    assert panel._widgets["a"].disabled
-    panel._widgets["kind"].value = "p"
-    assert not panel._widgets["a"].disabled
+    panel.widgets["kind"].value = "q"
+    assert panel.widgets["a"].disabled
+    panel.widgets["kind"].value = "p"
+    assert not panel.widgets["a"].disabled
 
 
 @pytest.mark.parametrize("name, chapter_dt", [("chapter 2", thesis.CH2_DT), ("chapter 3", 1e-4), ("chapter 4", 1e-4)])
@@ -239,15 +239,15 @@ def test_chapter3_panel_live_moves_every_control():
     panel.widget()
     for c in panel.controls:
         if c.name == "seed":                      # the seed only matters on a rough road
-            panel._widgets["road_class"].value = "A"
+            panel.widgets["road_class"].value = "A"
         for v in c.extremes():
-            before = panel._image.value
-            panel._widgets[c.name].value = v
+            before = panel.image.value
+            panel.widgets[c.name].value = v
             assert panel.error == "", panel.error
             if v != c.default:
-                assert panel._image.value != before, f"{c.name} = {v} did not redraw"
-        panel._widgets[c.name].value = c.default
-        panel._widgets["road_class"].value = "S"
+                assert panel.image.value != before, f"{c.name} = {v} did not redraw"
+        panel.widgets[c.name].value = c.default
+        panel.widgets["road_class"].value = "S"
 
 
 def test_unknown_control_and_bad_specs():
@@ -322,10 +322,10 @@ def test_controls_are_wide_and_the_status_line_holds_its_height():
     panel = Panel(lambda a, kind: a, _ToyView(), [Control.slider("a", "a", 1.0, 0.0, 2.0, 0.5, help="the toy's a"),
                                                  Control.choice("kind", "kind", "x", ["x", "y"], help="the toy's kind")])
     box = panel.widget()
-    assert all(wid.layout.width == panels.CONTROL_WIDTH for wid in panel._widgets.values())
+    assert all(wid.layout.width == panels.CONTROL_WIDTH for wid in panel.widgets.values())
     status = box.children[1]
     assert status.value == panels.STATUS_IDLE and status.layout.min_height
-    panel._widgets["a"].value = 1.5
+    panel.widgets["a"].value = 1.5
     assert "redrawn in" in status.value and status.layout.min_height
 
 
@@ -339,7 +339,7 @@ def test_no_previous_state_over_another_number_of_spans():
     assert all(len(ln.get_xdata()) for ln in panel.view.prev)
     panel.render(**{**panel.defaults, "prestress": 50, "n_spans": 3})
     assert all(len(ln.get_xdata()) == 0 for ln in panel.view.prev)
-    labels = [t.get_text() for t in panel._fig.legends[0].get_texts()]
+    labels = [t.get_text() for t in panel.live_figure.legends[0].get_texts()]
     assert not any(t.startswith("previous") for t in labels)
 
 

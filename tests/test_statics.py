@@ -307,7 +307,7 @@ SWITCH_CASES = {
 @pytest.mark.parametrize("case", SWITCH_CASES)
 def test_continuity_across_basis_switch(case):
     """Tensions just below and just above the switch to the bounded basis
-    (k h = _KH_BOUNDED on the interval of length h, P changed by 2e-12
+    (k h = KH_BOUNDED on the interval of length h, P changed by 2e-12
     relative) give the same w, w', w'', w''' within 1e-10 of each one's
     maximum: both bases are exact, they differ only by round-off."""
     from bvi_lib import statics
@@ -316,9 +316,9 @@ def test_continuity_across_basis_switch(case):
     x = np.linspace(0.0, 36.0, 721)
     out = []
     for f in (1 - 1e-12, 1 + 1e-12):
-        T = EI_T * (statics._KH_BOUNDED / h) ** 2 * f
+        T = EI_T * (statics.KH_BOUNDED / h) ** 2 * f
         b = bvi.Bridge(spans=[18.0, 18.0], EI=EI_T, m=M_T, prestress=bvi.Prestress(P=-T), settlement={1: 0.03})
-        assert statics._is_bounded(-T / EI_T, h) == (f > 1)
+        assert statics.is_bounded(-T / EI_T, h) == (f > 1)
         out.append(beam_column_deflection(b, x, derivative=(0, 1, 2, 3), **{"settle": False, **kw}))
     for below, above in zip(*out):
         assert np.max(np.abs(above - below)) < 1e-10 * np.max(np.abs(below))

@@ -396,8 +396,14 @@ class Panel:
     def _limits(self):
         return [(ax.get_xlim(), ax.get_ylim()) for ax in self._fig.axes]
 
-    def _dynamic(self) -> list:
-        """What changes from move to move: lines, collections, legends, titles."""
+    @property
+    def live_figure(self):
+        """The persistent matplotlib ``Figure`` the view draws on (None before the first :meth:`render`)."""
+        return self._fig
+
+    def dynamic_artists(self) -> list:
+        """What changes from move to move and is redrawn over the static bitmap (blitting): the
+        lines, collections and titles of every axes of :attr:`live_figure`, and the legends."""
         out = []
         for ax in self._fig.axes:
             out += list(ax.lines) + list(ax.collections) + [ax.title]
@@ -407,7 +413,7 @@ class Panel:
 
     def _blit(self, relayout: bool) -> bytes:
         fig, canvas = self._fig, self._fig.canvas
-        dynamic = self._dynamic()
+        dynamic = self.dynamic_artists()
         for a in dynamic:
             a.set_animated(True)
         if relayout or self._background is None:
@@ -419,7 +425,7 @@ class Panel:
             canvas.restore_region(self._background)
         for a in dynamic:
             fig.draw_artist(a)
-        return _encode(canvas)
+        return encode_png(canvas)
 
     # --- widgets ---------------------------------------------------------------
     def widget(self):
@@ -439,6 +445,23 @@ class Panel:
             self._box.add_class("bvi-panel")
             self._box.add_class(f"bvi-panel-{self.name}")
         return self._box
+
+    @property
+    def widgets(self) -> dict:
+        """The live panel's control widgets, ``{control name: ipywidget}`` (empty before :meth:`widget`);
+        setting a widget's ``value`` is a move of the user (redraws the image, updates the status)."""
+        return self._widgets
+
+    @property
+    def image(self):
+        """The live panel's ``ipywidgets.Image`` (its ``value`` is the PNG shown; None before :meth:`widget`)."""
+        return self._image
+
+    @property
+    def status(self):
+        """The live panel's status line, an ``ipywidgets.HTML`` ("computing...", "redrawn in ... ms",
+        "redraw failed: ..."; None before :meth:`widget`)."""
+        return self._status
 
     @property
     def values(self) -> dict:
@@ -520,10 +543,11 @@ def _png(fig, dpi) -> bytes:
     if not isinstance(fig.canvas, FigureCanvasAgg):
         FigureCanvasAgg(fig)
     fig.canvas.draw()
-    return _encode(fig.canvas)
+    return encode_png(fig.canvas)
 
 
-def _encode(canvas) -> bytes:
+def encode_png(canvas) -> bytes:
+    """PNG bytes (fast zlib level 1, RGB) of what an Agg `canvas` holds now, without drawing it."""
     rgb = np.asarray(canvas.buffer_rgba())[..., :3]
     buf = io.BytesIO()
     PILImage.fromarray(rgb).save(buf, format="PNG", compress_level=1)

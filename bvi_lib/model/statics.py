@@ -26,7 +26,7 @@ Under a large tension (``k h > 1`` on an interval of length ``h``, with
 accuracy (it overflows for ``k h > 710``).  Such intervals use instead the
 bounded basis ``1, t, exp(-k t)/k^2, exp(-k (h - t))/k^2``, boundary layers
 decaying from either end, with the particular solution
-``-(q/EI) t^2 / (2 k^2)`` (the taut-string parabola); see ``_KH_BOUNDED``.
+``-(q/EI) t^2 / (2 k^2)`` (the taut-string parabola); see ``KH_BOUNDED``.
 
 Boundary and interface conditions: ``w`` prescribed at supports (settlement,
 downward positive in :class:`~bvi_lib.model.bridge.Bridge`), ``EI w'' = -Mo`` at the
@@ -63,7 +63,7 @@ _Z_SERIES = 0.5
 #: end moments, ``w`` and ``w''``): series basis 9e-15 at ``k h = 0.5``,
 #: 5e-14 at 1, 7e-14 at 5, 3e-12 at 10, 6e-8 at 20, useless at 40; bounded
 #: basis 2e-10 at 0.1, 7e-13 at 0.5, 5e-14 at 1, 2e-15 at 5, 1e-15 beyond.
-_KH_BOUNDED = 1.0
+KH_BOUNDED = 1.0
 
 
 def _series(lam: float, t: np.ndarray):
@@ -104,12 +104,25 @@ def _series(lam: float, t: np.ndarray):
     return out
 
 
-def _is_bounded(lam: float, h: np.ndarray) -> np.ndarray:
-    """Which intervals of length `h` use the bounded (tension) basis."""
+def is_bounded(lam: float, h: np.ndarray) -> np.ndarray:
+    """Which intervals of length `h` (m, any shape) use the bounded (tension) basis.
+
+    Parameters
+    ----------
+    lam : float
+        ``lambda = P / EI`` (1/m^2, P > 0 compression); only tension (``lam < 0``) switches.
+    h : array_like
+        Interval lengths (m).
+
+    Returns
+    -------
+    numpy.ndarray of bool, shape of `h`
+        ``sqrt(-lam) h > KH_BOUNDED`` (all False for ``lam >= 0``).
+    """
     h = np.asarray(h, dtype=float)
     if lam >= 0:
         return np.zeros(h.shape, dtype=bool)
-    return np.sqrt(-lam) * h > _KH_BOUNDED
+    return np.sqrt(-lam) * h > KH_BOUNDED
 
 
 def _series_rows(lam: float, qEI: float, t: np.ndarray):
@@ -165,7 +178,7 @@ def _interval_rows(lam: float, qEI: float, t: np.ndarray, h):
         Local coordinate from the left end of the interval (m).
     h : float or array_like, shape (n_t,)
         Length of the interval each `t` lies in (m); it selects the basis
-        (see ``_KH_BOUNDED``).
+        (see ``KH_BOUNDED``).
 
     Returns
     -------
@@ -176,7 +189,7 @@ def _interval_rows(lam: float, qEI: float, t: np.ndarray, h):
     """
     t = np.atleast_1d(np.asarray(t, dtype=float))
     h = np.broadcast_to(np.asarray(h, dtype=float), t.shape)
-    bounded = _is_bounded(lam, h)
+    bounded = is_bounded(lam, h)
     if not np.any(bounded):
         return _series_rows(lam, qEI, t)
     B, p = np.empty((4, t.size, 4)), np.empty((4, t.size))
@@ -268,7 +281,7 @@ class _SegmentSolution:
         S = slice(4 * (n - 1), 4 * n)
         row(0, delta[-1] - p[0, 0], (S, B[0, 0]))
         row(2, -Mo / EI - p[2, 0], (S, B[2, 0]))
-        if np.any(_is_bounded(lam, h)):
+        if np.any(is_bounded(lam, h)):
             scale = np.sqrt(-lam) ** -order.astype(float)
             A, rhs = A * scale[:, None], rhs * scale
         self.coef = np.linalg.solve(A, rhs).reshape(n, 4)

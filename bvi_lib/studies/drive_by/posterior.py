@@ -426,9 +426,15 @@ def _passes(passes, tables: ProfileTables) -> list:
     return out
 
 
-def _hartlap(nu: int, p: int) -> float:
+def hartlap_factor(nu: int, p: int) -> float:
     """Hartlap et al. (2007) factor ``nu / (nu - p - 1)`` by which an estimated covariance is inflated
-    so that its inverse is unbiased; `nu` degrees of freedom, `p` features."""
+    so that its inverse is unbiased; `nu` degrees of freedom, `p` features.
+
+    Raises
+    ------
+    ValueError
+        If ``nu <= p + 1`` (too few road samples: raise ``n_road``).
+    """
     if nu <= p + 1:
         raise ValueError(f"{nu} degrees of freedom cannot estimate a {p} x {p} covariance: raise n_road")
     return nu / (nu - p - 1)
@@ -440,7 +446,7 @@ def road_covariance(tables: ProfileTables) -> np.ndarray:
     n_nodes, n_road, K = R.shape
     nu = n_nodes * (n_road - 1)
     S = np.einsum("jri,jrk->ik", R, R) / nu
-    return S * _hartlap(nu, K)
+    return S * hartlap_factor(nu, K)
 
 
 def approach_model(tables: ProfileTables, sigma: float, seed: int = 0) -> tuple:
@@ -455,12 +461,13 @@ def approach_model(tables: ProfileTables, sigma: float, seed: int = 0) -> tuple:
     mu = Z.mean(axis=1)
     R = Z - mu[:, None, :]
     nu = Z.shape[0] * (Z.shape[1] - 1)
-    C = np.einsum("jri,jrk->ik", R, R) / nu * _hartlap(nu, Z.shape[2])
+    C = np.einsum("jri,jrk->ik", R, R) / nu * hartlap_factor(nu, Z.shape[2])
     return mu, C
 
 
-def _log_ndtr_diff(a, b):
-    """log(Phi(b) - Phi(a)) for a < b, stable in both tails."""
+def log_ndtr_diff(a, b):
+    """``log(Phi(b) - Phi(a))`` for ``a < b`` (broadcast arrays), Phi the standard normal CDF,
+    stable in both tails (the upper tail through ``Phi(-a) - Phi(-b)``)."""
     a, b = np.broadcast_arrays(np.asarray(a, float), np.asarray(b, float))
     flip = a > 0                                      # upper tail: Phi(b) - Phi(a) = Phi(-a) - Phi(-b)
     hi = np.where(flip, -a, b)
@@ -566,7 +573,7 @@ def drive_by_posterior(passes, tables: ProfileTables, bridge_of, reference: Brid
         mu = eta / alpha
         rs = np.sqrt(alpha)
         lint = (eta**2 / (2 * alpha) + 0.5 * np.log(2 * np.pi / alpha)
-                + _log_ndtr_diff(-mu * rs, (S_max - mu) * rs) - np.log(S_max))
+                + log_ndtr_diff(-mu * rs, (S_max - mu) * rs) - np.log(S_max))
         p_k = (1 - settlement.p_none) / len(sup) if sup else 0.0
         logs.append((np.log(p_k) if p_k > 0 else -np.inf) + ll0 + lint)
         post_s[k] = (mu, 1.0 / rs)
@@ -675,7 +682,7 @@ def _settlement_marginal(w, sup, post_s, S_max, p_none) -> SettlementPosterior:
             dens[k] = np.full(grid.size, 1.0 / (S_max * 1e3))
             continue
         z = (grid[None, :] - m_[:, None]) / s_[:, None]
-        norm = np.exp(_log_ndtr_diff(-m_ / s_, (S_max - m_) / s_))
+        norm = np.exp(log_ndtr_diff(-m_ / s_, (S_max - m_) / s_))
         pdf = np.exp(-0.5 * z**2) / (np.sqrt(2 * np.pi) * s_[:, None] * np.maximum(norm[:, None], 1e-300))
         d = (ww[:, None] * pdf).sum(axis=0)
         dens[k] = d / np.trapezoid(d, grid * 1e3)
