@@ -127,7 +127,7 @@ def test_reproduce_writes_web_pages_with_an_index(tmp_path, monkeypatch):
     monkeypatch.setenv("BVI_API", "1")                                                # the API reference too
     assert reproduce(notebook_dir=nb_dir, out_dir=out) == 0
     assert "href='api/index.html'" in (out / "html" / "index.html").read_text()
-    assert (out / "html" / "api" / "bvi_lib" / "simulate.html").is_file()
+    assert (out / "html" / "api" / "bvi_lib" / "solve" / "simulate.html").is_file()
     assert "href='report.html'" in (out / "html" / "index.html").read_text() and (out / "html" / "report.html").is_file()
     monkeypatch.setenv("BVI_API", "0")
     page = (out / "html" / "01-ch.html").read_text()
