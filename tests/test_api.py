@@ -59,7 +59,7 @@ def test_a_page_for_every_public_module(site):
             parts.pop()
         if not any(p.startswith("_") for p in parts):
             expected.add(".".join(parts))
-    assert {"bvi_lib", "bvi_lib.simulate", "bvi_lib.studies.thesis", "bvi_lib.studies.thesis.params", "bvi_lib.studies.drive_by"} <= expected
+    assert {"bvi_lib", "bvi_lib.solve.simulate", "bvi_lib.studies.thesis", "bvi_lib.studies.thesis.params", "bvi_lib.studies.drive_by"} <= expected
     assert set(api.public_modules()) == expected
     missing = [m for m in sorted(expected) if not (site / "api" / api.page_of(m)).is_file()]
     assert not missing, f"no API page for {missing}"
@@ -92,7 +92,7 @@ def test_pages_load_nothing_from_the_network_and_are_public(site):
         assert oct(p.stat().st_mode & 0o777) == oct(0o644)
     params = (site / "api" / "bvi_lib/studies/thesis/params.html").read_text(encoding="utf-8")
     src = re.search(r'<script src="([^"?]*MathJax\.js)', params).group(1)
-    assert src == "../../../mathjax/MathJax.js" and (site / "api" / "bvi_lib/thesis" / src).resolve().is_file()
+    assert src == "../../../../mathjax/MathJax.js" and (site / "api" / "bvi_lib/studies/thesis" / src).resolve().is_file()
 
 
 def notebook_api_links():
@@ -125,8 +125,8 @@ def test_link_check_finds_a_broken_link(site, tmp_path, monkeypatch):
     nbs = tmp_path / "notebooks"
     nbs.mkdir()
     nb = nbformat.v4.new_notebook()
-    nb.cells = [nbformat.v4.new_markdown_cell(f"[ok]({API_PREFIX}bvi_lib/simulate.html#simulate), "
-                                              f"[no anchor]({API_PREFIX}bvi_lib/simulate.html#nonesuch), "
+    nb.cells = [nbformat.v4.new_markdown_cell(f"[ok]({API_PREFIX}bvi_lib/solve/simulate.html#simulate), "
+                                              f"[no anchor]({API_PREFIX}bvi_lib/solve/simulate.html#nonesuch), "
                                               f"<a href='{API_PREFIX}bvi_lib/model/vehicles/THESIS_S1.html'>no page</a>")]
     nbformat.write(nb, str(nbs / "x.ipynb"))
     monkeypatch.setitem(globals(), "ROOT", tmp_path)

@@ -37,7 +37,16 @@ from ...model.vehicles import HalfCar, QuarterCar
 E_T21, I_T21, A_T21, RHO_T21 = 32e9, 0.1014, 0.76, 2700.0
 P_T21, MO_T21 = 3.113e6, 1.058e6
 EI_CH3, M_CH3 = 3.245e9, 2052.0
-EI_G_CH4, M_CH4, P_CH4, MO_CH4, FC_CH4 = 5.6e9, 1920.0, 8.0e6, 8.8e6, 4.14e7
+#: Chapter 4 bridge (Section 4.4): gross flexural rigidity EI_g, N m^2.
+EI_G_CH4 = 5.6e9
+#: Chapter 4 bridge: mass per unit length, kg/m.
+M_CH4 = 1920.0
+#: Chapter 4 bridge: the practical prestress force P (100 % level), N.
+P_CH4 = 8.0e6
+#: Chapter 4 bridge: the prestress moment Mo = P e at the 100 % level, N m.
+MO_CH4 = 8.8e6
+#: Chapter 4 bridge: the concrete strength fc of the effective-rigidity law (bvi_lib.model.rigidity), Pa.
+FC_CH4 = 4.14e7
 
 #: Admissible functions that reproduce each chapter's Ritz frequencies.
 RITZ_FUNCTIONS = {"Table 2.2": 16, "Table 3.1": 12, "Table 4.1": 12}
