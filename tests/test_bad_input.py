@@ -34,7 +34,7 @@ from bvi_lib.studies.drive_by import features as dbf, figures as dbfig, panel as
 from bvi_lib.studies.drive_by import posterior as dbpost, profile_figures as dbpf, profile_studies as dbs
 from bvi_lib.studies.drive_by import robustness as dbr, studies as dbst, tables as dbt
 from bvi_lib.infra.checks import check_seed
-from bvi_lib.app.reproduce import cell_timeout
+from bvi_lib.app.reproduce import cell_timeout, environment
 
 EI, M = 3.2448e9, 2052.0
 
@@ -427,18 +427,7 @@ def PP(**kw):
     return identify.prestress_posterior(**a)
 
 
-@contextlib.contextmanager
-def env(**values):
-    old = {k: os.environ.get(k) for k in values}
-    os.environ.update(values)
-    try:
-        yield
-    finally:
-        for k, v in old.items():
-            if v is None:
-                os.environ.pop(k, None)
-            else:
-                os.environ[k] = v
+env = environment          # set variables inside a block, restored after (bvi_lib.app.reproduce)
 
 
 def with_env(func, **values):

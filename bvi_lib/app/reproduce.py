@@ -180,7 +180,8 @@ def _describe_failure(exc, out_nb: Path, timeout) -> str:
 
 
 @contextmanager
-def _environment(**values):
+def environment(**values):
+    """Set environment variables (``str(value)``) inside the block; restore (or remove) them after."""
     old = {k: os.environ.get(k) for k in values}
     os.environ.update({k: str(v) for k, v in values.items()})
     try:
@@ -235,7 +236,7 @@ def run_job(nb: Path, out_nb: Path, parameters: dict, timeout, env: dict) -> tup
     """:func:`run_notebook` with `env` set around it; ``(failure message or None, seconds)``.
     Top-level so that a process pool can run it."""
     t0 = time.perf_counter()
-    with _environment(**env):
+    with environment(**env):
         msg = run_notebook(nb, out_nb, parameters, timeout)
     return msg, time.perf_counter() - t0
 
