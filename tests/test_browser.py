@@ -100,3 +100,21 @@ def test_web_pages_typeset_offline(tmp_path, capsys):
     for page in browser_pages.API_PAGES[1:]:
         assert results[page].mathjax == "done", (page, results[page].mathjax)
     assert results["index.html"].title == "bvi-lab: the notebooks"
+
+
+@pytest.mark.slow
+def test_an_exercise_goes_wrong_then_right_in_jupyterlab(tmp_path):
+    """Issue 22: in JupyterLab (headless Chromium), a wrong answer to Exercise 3.2 shows "not yet" in
+    orange with the first hint only, and a right one (untrimmed, capitalised: normalised) "right" in green.
+    The expected words come from the exercise's own statement (a settled deck's dip raises the force)."""
+    _need_chromium()
+    before = _notebook_bytes()
+    shown = browser_panels.exercise_in_lab(tmp_path / "browser")
+    assert _notebook_bytes() == before
+    assert len(shown) == 2, shown
+    (wrong, wrong_colour), (right, right_colour) = shown
+    assert "not yet" in wrong and "Hint 1 of" in wrong and "Hint 2 of" not in wrong, wrong
+    assert wrong_colour == "rgb(179, 89, 0)", wrong_colour        # #b35900
+    assert "right" in right and "not yet" not in right, right
+    assert right_colour == "rgb(26, 127, 55)", right_colour       # #1a7f37
+    assert (tmp_path / "browser" / "lab_exercise.png").stat().st_size > 5000

@@ -269,23 +269,79 @@ def run(out: Path, pythonpath: str | None = None, lab_notebook: str | None = "no
         return _run(out, copy_notebooks(Path(work)), pythonpath, lab_notebook, lab_plan)
 
 
-def _run(out: Path, work: Path, pythonpath, lab_notebook, lab_plan) -> list:
-    from playwright.sync_api import sync_playwright
-
+def kernel_environment(pythonpath=None) -> dict:
+    """The servers' environment: live panels, quiet, and the kernels import this tree's bvi_lib (or `pythonpath`)."""
     env = dict(os.environ, BVI_QUIET="1", PYTHONUNBUFFERED="1")
     env.pop("BVI_PANELS", None)                                  # live panels
     # the kernels run in the copy: point them at this tree's bvi_lib (or the one asked for)
     env["PYTHONPATH"] = pythonpath or os.pathsep.join([str(ROOT)] + [p for p in [os.environ.get("PYTHONPATH")] if p])
+    return env
+
+
+def lab_command(port: int, work: Path) -> list:
+    """JupyterLab on 127.0.0.1:`port` serving `work`, without token, news or update checks."""
+    return [sys.executable, "-m", "jupyterlab", "--no-browser", f"--port={port}", "--ip=127.0.0.1",
+            "--ServerApp.token=", "--ServerApp.password=", "--ServerApp.disable_check_xsrf=True",
+            f"--ServerApp.root_dir={work}", "--allow-root", "--LabApp.news_url=",
+            "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate"]
+
+
+def lab_environment(env: dict, out: Path) -> dict:
+    """`env` with a JupyterLab workspace and config folder of its own under `out` (no user settings or news)."""
+    return dict(env, JUPYTERLAB_WORKSPACES_DIR=str(out / "lab-workspaces"), JUPYTER_CONFIG_DIR=str(out / "jupyter-config"))
+
+
+#: The exercise a student answers wrongly, then rightly (issue 22): Exercise 3.2 of notebook 02.
+EXERCISE_CELLS = ('from bvi_lib.present import exercises\nexercises.check_3_2("smaller")',
+                  'exercises.check_3_2("Larger ")')
+
+
+def exercise_in_lab(out: Path, timeout_s: float = 240.0) -> list:
+    """Run a wrong, then a right answer to an exercise in JupyterLab (headless Chromium); returns the two
+    verdicts as shown: ``[(text, colour), ...]``, and writes ``out/lab_exercise.png``."""
+    import nbformat
+    from playwright.sync_api import sync_playwright
+
+    out.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix="bvi-exercise-") as work:
+        work = Path(work)
+        nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(c) for c in EXERCISE_CELLS])
+        nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+        nbformat.write(nb, str(work / "exercise.ipynb"))
+        port = free_port()
+        with sync_playwright() as p:
+            browser = p.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox", "--disable-dev-shm-usage"])
+            try:
+                with server(lab_command(port, work), port, lab_environment(kernel_environment(), out),
+                            out / "lab_exercise.log", cwd=work):
+                    page = browser.new_page(viewport={"width": 1200, "height": 800})
+                    page.goto(f"http://127.0.0.1:{port}/lab/tree/exercise.ipynb?reset", timeout=timeout_s * 1000)
+                    page.wait_for_selector(".jp-Notebook", timeout=timeout_s * 1000)
+                    page.wait_for_selector(".jp-Notebook-ExecutionIndicator[data-status='idle'], .jp-KernelStatus",
+                                           timeout=timeout_s * 1000)
+                    page.wait_for_timeout(1500)
+                    page.locator(".jp-Notebook").click()
+                    page.keyboard.press("Escape")
+                    page.get_by_role("menuitem", name="Run").click()             # as a student does
+                    page.get_by_text("Run All Cells", exact=True).click()
+                    try:
+                        page.wait_for_function("() => document.querySelectorAll('.jp-OutputArea-output b').length >= 2",
+                                               timeout=timeout_s * 1000)
+                    except Exception:
+                        page.screenshot(path=str(out / "lab_exercise_failed.png"))    # what the page showed instead
+                        raise
+                    shown = page.evaluate("() => [...document.querySelectorAll('.jp-OutputArea-output')].map(o => "
+                                          "{const b = o.querySelector('b'); return [o.innerText, b ? "
+                                          "getComputedStyle(b).color : '']})")
+                    page.screenshot(path=str(out / "lab_exercise.png"))
+            finally:
+                browser.close()
+    return [tuple(x) for x in shown]
     results = []
     vport, lport = free_port(), free_port()
     voila = [sys.executable, "-m", "voila", "notebooks/dashboard.ipynb", "--no-browser", f"--port={vport}",
              "--Voila.ip=127.0.0.1", "--show_tracebacks=True"]
-    lab = [sys.executable, "-m", "jupyterlab", "--no-browser", f"--port={lport}", "--ip=127.0.0.1",
-           "--ServerApp.token=", "--ServerApp.password=", "--ServerApp.disable_check_xsrf=True",
-           f"--ServerApp.root_dir={work}", "--allow-root", "--LabApp.news_url=",
-           "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate"]
-    lab_env = dict(env, JUPYTERLAB_WORKSPACES_DIR=str(out / "lab-workspaces"),      # a workspace of its own
-                   JUPYTER_CONFIG_DIR=str(out / "jupyter-config"))                     # no user settings or news
+    lab, lab_env = lab_command(lport, work), lab_environment(env, out)
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox", "--disable-dev-shm-usage"])
         try:
