@@ -140,3 +140,22 @@ def test_chapter_title_and_links():
     assert webpages.site_links(body, ["solutions.ipynb"]) == (
         '<a href="api/bvi_lib.html#sweep">x</a> <a href="solutions.html">s</a> '
         '<a href="other.ipynb">o</a> <a href="https://example.org/x.ipynb">e</a> <a href="../output/report.md">r</a>')
+
+
+def test_glossary_page_and_links(tmp_path):
+    """The glossary (a Markdown file beside the notebooks) becomes glossary.html, linked from the index, and a
+    notebook's link to glossary.md points to it on the notebook's page; the glossary's own links to notebooks
+    become their pages."""
+    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_markdown_cell("# Ch\n\nSee the [glossary](glossary.md).")])
+    path = tmp_path / "01-a.ipynb"
+    nbformat.write(nb, str(path))
+    gloss = tmp_path / "glossary.md"
+    gloss.write_text("# Glossary\n\n**Ritz** method, used in [the tour](01-a.ipynb).\n", encoding="utf-8")
+    index = webpages.write_site([path], tmp_path / "out", listed=["01-a.ipynb"], glossary=gloss)
+    site = index.parent
+    page = (site / "glossary.html").read_text(encoding="utf-8")
+    assert "<title>bvi-lab: glossary</title>" in page and "<strong>Ritz</strong>" in page
+    assert 'href="01-a.html"' in page
+    assert 'href="glossary.html"' in (site / "01-a.html").read_text(encoding="utf-8")
+    assert "href='glossary.html'" in index.read_text(encoding="utf-8")
+    assert oct((site / "glossary.html").stat().st_mode & 0o777) == oct(0o644)

@@ -393,7 +393,8 @@ def _run_locked(nb_dir: Path, out: Path, out_dir, only, parameters, timeout, in_
         print(f"API reference FAILED: {type(exc).__name__}: {exc}", file=sys.stderr)
         failures.append(f"API reference (python3 -m bvi_lib api), {type(exc).__name__}: {exc}")
     index = write_site([out / "notebooks" / nb.name for nb in notebooks], out, items,
-                       failed={f.split(",")[0] for f in failures}, listed=[p.name for p in sorted(nb_dir.glob("*.ipynb"))])
+                       failed={f.split(",")[0] for f in failures}, listed=[p.name for p in sorted(nb_dir.glob("*.ipynb"))],
+                       glossary=nb_dir / "glossary.md")
     print(f"web pages: {index}")
     if failures:
         print("failed notebooks:\n  " + "\n  ".join(failures), file=sys.stderr)

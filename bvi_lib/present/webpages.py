@@ -158,7 +158,7 @@ def site_links(body: str, pages=()) -> str:
     ``href="NAME.ipynb#anchor"`` becomes ``href="NAME.html#anchor"`` for each NAME in `pages`
     (notebook file names or stems).
     """
-    body = body.replace('href="../output/html/', 'href="')
+    body = body.replace('href="../output/html/', 'href="').replace('href="glossary.md', 'href="glossary.html')
     stems = {Path(p).stem for p in pages}
     return _HREF.sub(lambda m: f'href="{m.group(1)}.html{m.group(2) or ""}"' if m.group(1) in stems else m.group(0),
                      body)
@@ -176,20 +176,26 @@ def notebook_page(nb, title: str, pages=()) -> str:
     return site_links(body, pages)
 
 
-def report_page(markdown: str) -> str:
-    """``report.md`` as a stand-alone HTML page (no script)."""
-    return f"""<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8"><title>bvi-lab: reproduction report</title>
+def markdown_page(markdown: str, title: str = "bvi-lab: reproduction report", pages=()) -> str:
+    """A Markdown text (``report.md``, ``notebooks/glossary.md``) as a stand-alone HTML page titled `title`
+    (no script); its links to notebooks and the API follow :func:`site_links`."""
+    return site_links(f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>{html.escape(title)}</title>
 <style>body {{font-family: sans-serif; max-width: 75em; margin: 2em auto; line-height: 1.4}}
 table {{border-collapse: collapse; margin-bottom: 1.5em}} td, th {{border: 1px solid #bbb; padding: 0.2em 0.6em}}
 a.anchor-link {{display: none}}</style></head>
 <body><p><a href="index.html">&larr; the notebooks</a></p>
 {markdown2html_mistune(markdown)}
 </body></html>
-"""
+""", pages)
 
 
-def write_site(notebooks, out_dir, items=(), failed=(), listed=()) -> Path:
+def report_page(markdown: str) -> str:
+    """``report.md`` as a stand-alone HTML page (no script)."""
+    return markdown_page(markdown)
+
+
+def write_site(notebooks, out_dir, items=(), failed=(), listed=(), glossary=None) -> Path:
     """Convert executed notebooks to ``out_dir/html/<stem>.html`` and write the index.
 
     Parameters
@@ -205,6 +211,9 @@ def write_site(notebooks, out_dir, items=(), failed=(), listed=()) -> Path:
     listed : sequence of str, optional
         Every notebook file name of the project, for the index: one not run
         now is linked only if a page of an earlier run exists, and marked so.
+    glossary : path-like, optional
+        ``notebooks/glossary.md``: written as ``glossary.html`` (the notebooks' links to
+        ``glossary.md`` point there on their pages) and linked from the index.
 
     Returns
     -------
@@ -248,6 +257,11 @@ def write_site(notebooks, out_dir, items=(), failed=(), listed=()) -> Path:
         report_link = "<a href='report.html'>the report</a>"
     else:
         report_link = "the report (not written yet)"
+    glossary_link = ""
+    if glossary is not None and Path(glossary).is_file():
+        write_page(site / "glossary.html", markdown_page(Path(glossary).read_text(encoding="utf-8"),
+                                                         "bvi-lab: glossary", pages))
+        glossary_link = "<h2>Glossary</h2>\n<p><a href='glossary.html'>The terms the notebooks use</a>.</p>"
     api = ("<h2>API reference</h2>\n<p><a href='api/index.html'>bvi_lib's modules, classes and functions</a>, "
            "from their docstrings.</p>" if (site / "api" / "index.html").is_file() else "")
     table = "\n".join(f"<tr><td>{html.escape(s)}</td><td>{within[s]}</td><td>{total[s]}</td></tr>" for s in sorted(total))
@@ -269,6 +283,7 @@ project (<code>python3 -m pip install -r environment.txt</code>) and open them i
 <table><tr><th>source</th><th>within tolerance</th><th>items</th></tr>
 {table}
 </table>
+{glossary_link}
 {api}</body></html>
 """
     index = site / "index.html"
