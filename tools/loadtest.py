@@ -52,6 +52,7 @@ import random
 import re
 import shutil
 import socket
+import signal
 import sys
 import tempfile
 import time
@@ -477,6 +478,11 @@ def _gone(pid: int, kernels: set, errors: list, wait: float = 20.0) -> bool:
     return False
 
 
+def _interrupt(signum, frame):
+    """SIGTERM handled as SIGINT: the server's context and the kernel check run before the tool exits."""
+    raise KeyboardInterrupt(f"signal {signum}")
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--students", type=int, default=20, help=f"simulated students (1-{MAX_STUDENTS}, default 20)")
@@ -487,6 +493,7 @@ def main(argv=None) -> int:
     ap.add_argument("--seed", type=int, default=2026, help="seed of the students' choices and pauses")
     ap.add_argument("--json", default=None, help="also write the measurements to this file")
     args = ap.parse_args(argv)
+    signal.signal(signal.SIGTERM, _interrupt)     # `timeout`, `kill`: stop the server and kernels as Ctrl-C does
     res = run(args.students, args.duration, args.interval, args.ramp, args.pool, args.seed)
     print(res.summary())
     if args.json:
