@@ -134,3 +134,15 @@ def test_small_summaries():
     lik = identify.SyntheticLikelihood.fit(SMALL_TABLE, np.random.default_rng(0).standard_normal((5, 40, 2)))
     post = identify.posterior(np.zeros((3, 2)), lik, np.arange(0.0, 141.0))
     assert post.width(0.9) == pytest.approx(post.interval(0.9)[1] - post.interval(0.9)[0])
+
+
+def test_hypothesis_frequencies_labels_whole_percents_as_integers():
+    """Notebook 04 shows the table indexed 0, 50, 100 (not 0.0, 50.0): the validated levels are floats, but
+    whole percents keep integer labels, and at level 0 both hypotheses give the same frequencies (no
+    prestress: EI_e = EI_g, Eq. 4.17)."""
+    from bvi_lib import drive_by
+    frame = drive_by.hypothesis_frequencies([0, 50.0, 100])
+    assert list(frame.index) == [0, 50, 100] and isinstance(frame.index[0], (int, np.integer))
+    assert list(drive_by.hypothesis_frequencies([12.5]).index) == [12.5]
+    row = frame.loc[0]
+    assert row["effective: f1 [Hz]"] == row["geometric: f1 [Hz]"] and row["P/P_cr"] == 0.0

@@ -299,7 +299,8 @@ def hypothesis_frequencies(levels=(0, 50, 100, 140)) -> pd.DataFrame:
     span = chapter4_bridge(100.0).spans[0]
     rows = []
     for lv in levels:
-        row = {"level [%]": lv, "P/P_cr": P_CH4 * lv / 100.0 / (np.pi**2 * EI_G_CH4 / span**2)}
+        label = int(lv) if float(lv).is_integer() else float(lv)      # whole percents label as 0, 50, 100
+        row = {"level [%]": label, "P/P_cr": P_CH4 * lv / 100.0 / (np.pi**2 * EI_G_CH4 / span**2)}
         for h in HYPOTHESES:
             f = modal_analysis(bridge_map(h)(float(lv)), 2).frequencies_hz
             row[f"{h}: f1 [Hz]"], row[f"{h}: f2 [Hz]"] = round(float(f[0]), 3), round(float(f[1]), 3)
