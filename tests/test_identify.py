@@ -244,3 +244,18 @@ def test_every_pass_model_setting_changes_the_likelihood_key():
     for name, value in changes.items():
         m = dataclasses.replace(base, **{name: value})
         assert repr(m.key([0.0, 100.0])) != key0, name
+
+
+def test_passes_take_a_child_stream_seed():
+    """Notebook 04 draws passes with seed=[seed, 7] (a child stream of its root seed): a sequence of ints is
+    a SeedSequence's entropy, so it gives exactly the passes of SeedSequence([0, 7]); an empty list or a
+    negative entry is refused naming the seed."""
+    import numpy as np
+    from bvi_lib import drive_by
+    model = drive_by.base_model("effective", speed=30.0, dt=2e-3)
+    a = model.passes(70.0, 2, [0, 7])
+    b = model.passes(70.0, 2, np.random.SeedSequence([0, 7]))
+    assert all(np.array_equal(x, y) for x, y in zip(a, b))
+    for bad in ([], [0, -1]):
+        with pytest.raises(ValueError, match="seed"):
+            model.passes(70.0, 1, bad)

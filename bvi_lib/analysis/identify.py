@@ -58,7 +58,7 @@ import numpy as np
 from ..infra.cache import cached
 from ..model.bridge import Bridge
 from ..infra.checks import (check_array, check_band, check_bool, check_callable, check_choice, check_instance,
-                            check_int, check_number, check_path, check_real, check_seed)
+                            check_entropy, check_int, check_number, check_path, check_real)
 from .contact import contact_transfer
 from ..model.modal import modal_analysis
 from ..solve.precompute import Precomputation
@@ -395,7 +395,8 @@ class PassModel:
         """`n` synthetic pass records (each (n_record,)) at `level`, roads and noise from the
         children of ``SeedSequence(seed)``."""
         n = check_int("n", n, 1, 100000)
-        root = seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(check_seed("seed", seed)[0])
+        seed = check_entropy("seed", seed)
+        root = seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(seed)
         tables = self.tables(level)
         return [self.record(tables, s) for s in root.spawn(n)]
 

@@ -115,6 +115,19 @@ def check_seed(name: str, value) -> tuple:
     return int(value), "given"
 
 
+def check_entropy(name: str, value):
+    """The root of a :class:`numpy.random.SeedSequence`: None, an int >= 0, a non-empty sequence of them
+    (e.g. ``[seed, 7]``, a child stream of `seed`) or a SeedSequence; never a bool.  Returned unchanged."""
+    if value is None or isinstance(value, np.random.SeedSequence):
+        return value
+    items = list(value) if isinstance(value, (list, tuple, np.ndarray)) else [value]
+    if not items:
+        raise ValueError(f"{name} must be an int >= 0, a non-empty sequence of them or a SeedSequence, got []")
+    for v in items:
+        check_int(name, v, 0)
+    return value
+
+
 def check_array(name: str, value, ndim: int | None = 1, finite: bool = True) -> np.ndarray:
     """A float array of `ndim` dimensions (scalars promoted for ndim=1), finite if asked."""
     if value is None or isinstance(value, (str, bytes, dict)):

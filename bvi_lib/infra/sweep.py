@@ -86,7 +86,7 @@ import pandas as pd
 from tqdm.std import tqdm
 
 from . import cluster
-from .checks import check_bool, check_int, check_keywords, check_path, check_real, check_text
+from .checks import check_bool, check_entropy, check_int, check_keywords, check_path, check_real, check_text
 from .cache import (CacheWarning, clean_stale_temporaries, from_storable, key_string, packed, to_storable,
                     write_atomic)
 
@@ -342,18 +342,6 @@ def _check(func, grid, progress, retries, chunk, timeout):
     return check_real("timeout [s]", timeout, 0.0, lo_open=True)
 
 
-def _check_seed(seed):
-    """sweep's seed: None, an int >= 0, a sequence of them or a SeedSequence (never a bool)."""
-    if seed is None or isinstance(seed, np.random.SeedSequence):
-        return seed
-    items = list(seed) if isinstance(seed, (list, tuple, np.ndarray)) else [seed]
-    for v in items:
-        check_int("seed", v, 0)
-    if not items:
-        raise ValueError("seed must be an int >= 0, a non-empty sequence of them or a SeedSequence, got []")
-    return seed
-
-
 def _fingerprint(func, names, combos, seed, key) -> str:
     text = key_string({"function": function_fingerprint(func), "names": list(names),
                        "grid": [list(c) for c in combos], "seed": seed, "key": key})
@@ -415,7 +403,7 @@ def sweep(func, grid: dict, progress: bool | None = None, desc: str = "", *, see
     timeout = _check(func, grid, progress, retries, chunk_size, timeout)
     desc = check_text("desc", desc, allow_empty=True)
     serial = check_bool("serial", serial)
-    seed = _check_seed(seed)
+    seed = check_entropy("seed", seed)
     if store is not None:
         store = check_path("store", store)
     if key is not None:
