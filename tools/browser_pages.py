@@ -41,7 +41,7 @@ CHROMIUM = browser_panels.CHROMIUM
 
 #: API pages whose docstrings the test reads too (any page typesets nothing if it has no math, so the
 #: checks there are: no blocked request, no error, MathJax loaded).
-API_PAGES = ["api/index.html", "api/bvi_lib.html", "api/bvi_lib/simulate.html", "api/bvi_lib/thesis/params.html"]
+API_PAGES = ["api/index.html", "api/bvi_lib.html", "api/bvi_lib/solve/simulate.html", "api/bvi_lib/studies/thesis/params.html"]
 
 _WAIT_MATHJAX = """
 (timeoutMs) => new Promise((resolve) => {

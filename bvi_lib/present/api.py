@@ -5,8 +5,8 @@ builds it before the notebooks' web pages (:mod:`bvi_lib.present.webpages`), who
 index links it.  The notebooks link a symbol as
 ``../output/html/api/bvi_lib/<module>.html#<name>`` (right from ``notebooks/``
 in JupyterLab; their web pages rewrite it to ``api/...``), e.g.
-``../output/html/api/bvi_lib/simulate.html#simulate`` or
-``../output/html/api/bvi_lib/thesis/params.html#THESIS_S1``: :func:`page_of`.
+``../output/html/api/bvi_lib/solve/simulate.html#simulate`` or
+``../output/html/api/bvi_lib/studies/thesis/params.html#THESIS_S1``: :func:`page_of`.
 
 The generator is pdoc (pinned in environment.txt): it reads numpydoc
 sections (``docformat="numpy"``) without a Sphinx project, writes one static

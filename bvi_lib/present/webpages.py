@@ -154,7 +154,7 @@ def site_links(body: str, pages=()) -> str:
     """Make a notebook's links work on its page in ``output/html/``.
 
     ``href="../output/html/X"`` (right from ``notebooks/``, e.g. the API reference
-    ``../output/html/api/bvi_lib/simulate.html#simulate``) becomes ``href="X"``, and
+    ``../output/html/api/bvi_lib/solve/simulate.html#simulate``) becomes ``href="X"``, and
     ``href="NAME.ipynb#anchor"`` becomes ``href="NAME.html#anchor"`` for each NAME in `pages`
     (notebook file names or stems).
     """
