@@ -337,6 +337,12 @@ def exercise_in_lab(out: Path, timeout_s: float = 240.0) -> list:
             finally:
                 browser.close()
     return [tuple(x) for x in shown]
+
+
+def _run(out: Path, work: Path, pythonpath, lab_notebook, lab_plan) -> list:
+    from playwright.sync_api import sync_playwright
+
+    env = kernel_environment(pythonpath)
     results = []
     vport, lport = free_port(), free_port()
     voila = [sys.executable, "-m", "voila", "notebooks/dashboard.ipynb", "--no-browser", f"--port={vport}",
