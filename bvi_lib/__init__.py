@@ -34,6 +34,7 @@ from .model.road import ISO_CLASSES, FunctionRoad, Road, RoadProfile, RoadSum
 from .model.road_features import Bump, Joint, Pothole, joints_at_supports
 from .model.road_record import MeasuredRoad
 from .solve.simulate import ConvergenceError, SimulationResult, simulate
+from .solve.settings import Basis, Scenario, Solver
 from .model.statics import (
                             beam_column_deflection,
                             gravity_deflection,
@@ -55,7 +56,7 @@ __all__ = [
     "G", "Bridge", "Prestress", "cached", "amplitude_spectrum", "detectability", "extremes", "impact_factor", "linear_r2", "peak_error", "peak_statistics",
     "rms", "spectral_peak", "traversed_spectrum", "ModalBasis", "modal_analysis", "Precomputation", "PrecomputationCache", "compare", "verdict", "effective_rigidity",
     "ISO_CLASSES", "RoadProfile", "Road", "RoadSum", "FunctionRoad", "MeasuredRoad", "Bump", "Pothole", "Joint",
-    "joints_at_supports", "ConvergenceError", "SimulationResult", "simulate", "beam_column_deflection",
+    "joints_at_supports", "ConvergenceError", "SimulationResult", "simulate", "Basis", "Solver", "Scenario", "beam_column_deflection",
     "gravity_deflection", "initial_deflection", "prestress_camber", "settlement_deflection",
     "settlement_membrane_tension", "static_deflection", "SweepError", "SweepResult", "sweep", "read_table", "HalfCar", "MovingForce",
     "QuarterCar", "RigidBar", "cache", "plotting", "thesis",
