@@ -5,6 +5,7 @@ shorthand keyword and the settings object must give bit-for-bit the same histori
 must change them (so that a keyword silently dropped or routed to the wrong field fails).
 """
 import inspect
+import pickle
 import warnings
 
 import numpy as np
@@ -84,11 +85,13 @@ def test_bad_settings_name_the_parameter_and_range(cls, kw, exc, message):
 def test_settings_are_frozen_normalised_and_default_to_the_thesis_runs():
     """Frozen value objects; numbers stored as Python float/int (a numpy scalar in, a float out); the
     defaults are the old simulate's (10 Ritz modes, coupled, 1 %, 50 iterations, a 10 m gap, no free
-    vibration, approach or exit, the exact initial deflection, weight on: Table 2.4's convoy gap)."""
+    vibration, approach or exit, the exact initial deflection, weight on: Table 2.4's convoy gap); they
+    pickle (Dask sends them to workers) and hash by value."""
     b, s, c = Basis(n_modes=np.int64(4)), Solver(tol=np.float32(0.5)), Scenario(gap=np.int64(4))
     assert type(b.n_modes) is int and type(s.tol) is float and type(c.gap) is float and c.gap == 4.0
     with pytest.raises(AttributeError):
         b.n_modes = 5
+    assert all(pickle.loads(pickle.dumps(o)) == o and hash(o) == hash(type(o)(**vars(o))) for o in (b, s, c))
     assert (Basis(), Solver(), Scenario()) == (Basis(10, "ritz"), Solver("coupled", 0.01, 50),
                                                Scenario(10.0, 0.0, 0.0, 0.0, "exact", True))
     old = dict(n_modes=10, method="ritz", scheme="coupled", gap=10.0, t_extra=0.0, tol=0.01, max_iter=50,

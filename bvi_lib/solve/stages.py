@@ -1,15 +1,15 @@
 """The stages of a run before the time stepping (thesis Sections 2.3.4, 3.3.4, 4.3.5).
 
 :func:`bvi_lib.simulate` runs them in order: :func:`check_time_step` (a warning
-for a coarse ``dt``), :class:`~bvi_lib.solve.convoy.Convoy.of`, :func:`time_grid`
+for a coarse ``dt``), :meth:`Convoy.of <bvi_lib.solve.convoy.Convoy.of>`, :func:`time_grid`
 (times and axle positions, refusing a run beyond :data:`MAX_RUN_BYTES`),
 :func:`split_road` (what the tires ride on, on and off the bridge),
 :func:`axle_tables` (mode values and slopes and the road under every axle at
 every step), then :mod:`bvi_lib.solve.stepping`.
 
-Kinematics: ``t = 0`` when the front axle of the first vehicle reaches the
-left support (with an approach, ``approach_length`` later); axle positions
-``x_k(t) = v t - approach - offset_k`` (m from the left support).
+Kinematics: at ``t = 0`` the front axle of the first vehicle is
+``approach_length`` before the left support (at it without an approach); axle
+positions ``x_k(t) = v t - approach_length - offset_k`` (m from the left support).
 
 Units: SI; displacements upward positive.
 """
