@@ -228,3 +228,22 @@ def test_the_split_keeps_the_old_paths_and_the_kernel_hook():
         mp.setattr(sim, "run_kernel", counted)
         run()
     assert calls == [1]
+
+
+def test_bench_kernel_timer_times_the_kernel_of_each_run():
+    """bench.kernel_timer (the bench's kernel-share figures) wraps simulate's run_kernel and newmark's
+    convoy kernel: one positive time per run, no longer than the run itself, and the wrappers are removed
+    afterwards.  It once imported ``bvi_lib.app.simulate`` (the package path before the layers) and the
+    bench stopped with ModuleNotFoundError."""
+    import time
+
+    from bvi_lib.app import bench
+    from bvi_lib.solve import newmark
+    kernel, runner = newmark.run_convoy, sim.run_kernel
+    with bench.kernel_timer() as times:
+        t0 = time.perf_counter()
+        run()
+        run()
+        wall = time.perf_counter() - t0
+    assert len(times) == 2 and all(0.0 < t for t in times) and sum(times) < wall
+    assert (newmark.run_convoy, sim.run_kernel) == (kernel, runner)

@@ -79,7 +79,7 @@ def kernel_timer():
     blocks of steps of a run, :func:`bvi_lib.solve.simulate.run_kernel`): yields the list, one per run."""
     import importlib
 
-    sim = importlib.import_module(f"{__package__}.simulate")     # the module (bvi_lib.simulate is the function)
+    sim = importlib.import_module("bvi_lib.solve.simulate")     # the module (bvi_lib.simulate is the function)
 
     times, kernel, runner = [], newmark.run_convoy, sim.run_kernel
 
