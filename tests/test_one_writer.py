@@ -34,7 +34,7 @@ ALLOWED = {
     ("infra/lock.py", "_try_lock", "os.open"): "the lock file: flock holds an inode, a rename would "
                                               "replace it and let two holders in",
     ("infra/lock.py", "folder_lock", "pwrite"): "the holder's note inside the flocked lock file (same inode)",
-    ("infra/sweep.py", "ChunkStore.quarantine", "replace"): "moves an unreadable chunk aside (a rename, "
+    ("infra/sweep_store.py", "ChunkStore.quarantine", "replace"): "moves an unreadable chunk aside (a rename, "
                                                             "no bytes written)",
     ("infra/sweep.py", "_execute", "save"): "ChunkStore.save, which writes through write_atomic",
     ("infra/panels.py", "encode_png", "save"): "PIL writes into an in-memory BytesIO, not a file",
