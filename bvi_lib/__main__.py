@@ -5,7 +5,8 @@ import argparse
 import sys
 
 
-def main(argv=None) -> int:
+def _parser() -> tuple:
+    """The argument parser and its ``reproduce`` and ``api`` sub-parsers (whose errors the commands report)."""
     parser = argparse.ArgumentParser(prog="python3 -m bvi_lib", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
     rep = sub.add_parser("reproduce", help="execute every notebook and write output/report.{json,md}")
@@ -32,31 +33,17 @@ def main(argv=None) -> int:
     srv.add_argument("--port", type=int, default=8866, help="port (default 8866)")
     srv.add_argument("--ip", default="127.0.0.1", help="address to bind (default 127.0.0.1, this machine only)")
     srv.add_argument("--pool", type=int, default=None, help="preheated kernels kept ready (default: voila.json, 4)")
+    return parser, rep, api
+
+
+def main(argv=None) -> int:
+    parser, rep, api = _parser()
     args = parser.parse_args(argv)
     # each command imports only what it runs (bench and warm need no papermill)
     if args.command == "reproduce":
-        from .app.reproduce import reproduce
-
-        try:
-            return reproduce(out_dir=args.output, only=args.only, timeout=args.cell_timeout, in_place=args.in_place,
-                             n_jobs=args.jobs, wait_for_lock=args.lock_timeout, api=False if args.no_api else None)
-        except (TypeError, ValueError) as exc:    # a bad option value (unknown --only name, -j 0): as argparse's
-            rep.error(str(exc))
-        except OSError as exc:                    # a read-only or full output folder: one line, as argparse's
-            where = f" {exc.filename}" if getattr(exc, "filename", None) else ""
-            rep.exit(1, f"{rep.prog}: error: cannot write{where}: {exc.strerror or exc}; choose a writable "
-                        f"folder with --output (default: output/)\n")
+        return _reproduce(args, rep)
     if args.command == "api":
-        from .present.api import write_api
-        from .app.reproduce import ROOT
-
-        try:
-            print(f"API reference: {write_api(args.output or ROOT / 'output', force=args.force)}")
-        except OSError as exc:
-            where = f" {exc.filename}" if getattr(exc, "filename", None) else ""
-            api.exit(1, f"{api.prog}: error: cannot write{where}: {exc.strerror or exc}; choose a writable "
-                        f"folder with --output (default: output/)\n")
-        return 0
+        return _api(args, api)
     if args.command == "warm":
         from .solve.warm import warm
 
@@ -69,6 +56,35 @@ def main(argv=None) -> int:
     from .app.bench import main as bench
 
     return bench()
+
+
+def _reproduce(args, rep) -> int:
+    """``reproduce``: a bad option value or an unwritable output folder is reported as argparse does."""
+    from .app.reproduce import reproduce
+
+    try:
+        return reproduce(out_dir=args.output, only=args.only, timeout=args.cell_timeout, in_place=args.in_place,
+                         n_jobs=args.jobs, wait_for_lock=args.lock_timeout, api=False if args.no_api else None)
+    except (TypeError, ValueError) as exc:    # a bad option value (unknown --only name, -j 0): as argparse's
+        rep.error(str(exc))
+    except OSError as exc:                    # a read-only or full output folder: one line, as argparse's
+        where = f" {exc.filename}" if getattr(exc, "filename", None) else ""
+        rep.exit(1, f"{rep.prog}: error: cannot write{where}: {exc.strerror or exc}; choose a writable "
+                    f"folder with --output (default: output/)\n")
+
+
+def _api(args, api) -> int:
+    """``api``: write the API reference; an unwritable output folder is reported as argparse does."""
+    from .app.reproduce import ROOT
+    from .present.api import write_api
+
+    try:
+        print(f"API reference: {write_api(args.output or ROOT / 'output', force=args.force)}")
+    except OSError as exc:
+        where = f" {exc.filename}" if getattr(exc, "filename", None) else ""
+        api.exit(1, f"{api.prog}: error: cannot write{where}: {exc.strerror or exc}; choose a writable "
+                    f"folder with --output (default: output/)\n")
+    return 0
 
 
 if __name__ == "__main__":

@@ -164,10 +164,14 @@ def test_the_layer_test_sees_an_upward_import(tmp_path, monkeypatch):
 
 
 def test_cluster_knows_no_physics():
-    """Issue 23: the infrastructure imports no bvi_lib module at all; the kernels' warm-up reaches the
-    workers as a hook the package registers (cluster.WARM_UP_HOOKS), and warm_worker runs it."""
+    """Issue 23: the cluster imports no bvi_lib module outside infra/, and those it imports (its local
+    workers) import none at all; the kernels' warm-up reaches the workers as a hook the package
+    registers (cluster.WARM_UP_HOOKS), and warm_worker runs it."""
     path = Path(cluster.__file__)
-    assert [t for _, t in imported(path)] == []
+    targets = [t for _, t in imported(path)]
+    assert all(t.startswith("bvi_lib.infra.") for t in targets), targets
+    for t in targets:
+        assert [u for _, u in imported(PACKAGE.parent / (t.replace(".", "/") + ".py"))] == [], t
     assert bvi.warm.warm_worker in cluster.WARM_UP_HOOKS
     calls = []
     with pytest.MonkeyPatch.context() as mp:

@@ -38,7 +38,7 @@ ALLOWED = {
                                                             "no bytes written)",
     ("infra/sweep.py", "_execute", "save"): "ChunkStore.save, which writes through write_atomic",
     ("infra/panels.py", "encode_png", "save"): "PIL writes into an in-memory BytesIO, not a file",
-    ("app/report.py", "compare", "open"): "append of one JSON line to the items file that several notebook "
+    ("app/report.py", "_append_item", "open"): "append of one JSON line to the items file that several notebook "
                                          "kernels share; one O_APPEND write is atomic, a rewrite would lose items",
     ("app/bench.py", "cold_start_section", "copytree"): "a scratch copy of the package in a TemporaryDirectory",
     ("present/webpages.py", "copy_assets", "copytree"): "MathJax copied into a temporary folder that is "

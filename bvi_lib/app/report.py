@@ -82,33 +82,44 @@ def compare(source: str, item: str, thesis: float, reproduced: float,
         reproduced = float(reproduced)
     except (TypeError, ValueError):
         raise TypeError(f"reproduced must be a number, got {type(reproduced).__name__} {reproduced!r:.40}") from None
-    if not math.isfinite(reproduced):
-        within, rel = False, math.inf
-    else:
-        diff = abs(reproduced - thesis)
-        rel = diff / abs(thesis) if thesis != 0 else (0.0 if diff == 0 else math.inf)
-        within = diff <= tolerance * abs(thesis)
+    within, rel = _within(thesis, reproduced, tolerance)
     entry = {"source": source, "item": item, "thesis": thesis, "reproduced": reproduced,
              "tolerance": tolerance, "within": bool(within), "rel_error": rel, "note": note}
     if seeds is not None:
         entry["seeds"] = [check_int("seeds[]", s, 0) for s in seeds]
     if reason:
         entry["reason"] = reason
-    path = os.environ.get(REPORT_ENV)
-    if path:
-        try:
-            # Not write_atomic: several notebook kernels append to one items file, and one
-            # O_APPEND write of one line is atomic, a rewrite-and-rename would lose items.
-            with open(path, "a", encoding="utf-8") as fh:
-                fh.write(json.dumps(entry) + "\n")
-        except OSError as exc:
-            raise type(exc)(exc.errno, f"{REPORT_ENV}={path!r}: cannot append the report item "
-                                       f"({exc.strerror}); unset it or name a writable file") from exc
+    _append_item(entry)
     if not quiet:
         flag = "ok " if within else "OFF"
         print(f"[{flag}] {source} | {item}: thesis {thesis:.6g}, reproduced {reproduced:.6g} "
               f"(tol {100 * tolerance:.3g} %)" + (f" -- {note}" if note and not within else ""))
     return entry
+
+
+def _within(thesis: float, reproduced: float, tolerance: float) -> tuple:
+    """(``|reproduced - thesis| <= tolerance |thesis|``, the relative error); a non-finite
+    reproduction is never within (error inf); against a thesis 0 the error is 0 or inf."""
+    if not math.isfinite(reproduced):
+        return False, math.inf
+    diff = abs(reproduced - thesis)
+    rel = diff / abs(thesis) if thesis != 0 else (0.0 if diff == 0 else math.inf)
+    return diff <= tolerance * abs(thesis), rel
+
+
+def _append_item(entry: dict) -> None:
+    """Append `entry` as one JSON line to the file ``BVI_REPORT_FILE`` names (if set)."""
+    path = os.environ.get(REPORT_ENV)
+    if not path:
+        return
+    try:
+        # Not write_atomic: several notebook kernels append to one items file, and one
+        # O_APPEND write of one line is atomic, a rewrite-and-rename would lose items.
+        with open(path, "a", encoding="utf-8") as fh:
+            fh.write(json.dumps(entry) + "\n")
+    except OSError as exc:
+        raise type(exc)(exc.errno, f"{REPORT_ENV}={path!r}: cannot append the report item "
+                                   f"({exc.strerror}); unset it or name a writable file") from exc
 
 
 #: Sources that name a thesis number ("Table 2.2", "Fig. 3.6", "Eq. (2.21)", "Section 2.5"); other

@@ -52,33 +52,25 @@ report never holds a notebook's items twice.
 from __future__ import annotations
 
 import json
-import multiprocessing
 import os
 import sys
-import time
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
-from contextlib import contextmanager
 from pathlib import Path
-
-import nbformat
-import papermill as pm
-from nbclient.exceptions import CellTimeoutError, DeadKernelError
 
 from ..infra import cluster
 from ..infra.cache import write_atomic
-from ..present.api import write_api
 from ..infra.checks import check_bool, check_int, check_path, check_text
 from ..infra.lock import LockTimeout, folder_lock
 from ..infra.panels import PANELS_ENV
-from .report import REPORT_ENV, write_report
+from ..present.api import write_api
 from ..present.webpages import write_site
+# running one notebook; its public names stay importable from here
+from .notebook_run import (CELL_TIMEOUT, START_TIMEOUT_ENV, TIMEOUT_ENV, cell_timeout, environment,  # noqa: F401
+                           output_parameters, parse_seconds, run_concurrently, run_job, run_notebook, start_timeout,
+                           strip_widgets)
+from .report import REPORT_ENV, write_report
 
 ROOT = Path(__file__).resolve().parents[2]
 
-#: Default per-cell execution timeout (s).
-CELL_TIMEOUT = 900.0
-TIMEOUT_ENV = "BVI_CELL_TIMEOUT"
-START_TIMEOUT_ENV = "BVI_KERNEL_START_TIMEOUT"
 #: Default wait (s) for another run holding the same output folder.
 LOCK_TIMEOUT = 3600.0
 LOCK_TIMEOUT_ENV = "BVI_LOCK_TIMEOUT"
@@ -86,178 +78,12 @@ LOCK_TIMEOUT_ENV = "BVI_LOCK_TIMEOUT"
 #: otherwise build the reference anew, ~25 s of CPU); default 1.
 API_ENV = "BVI_API"
 
-_WIDGET_MIME = ("application/vnd.jupyter.widget-view+json", "application/vnd.jupyter.widget-state+json")
-
-
-def strip_widgets(nb):
-    """Remove widget state and widget-view outputs from a notebook (in place; returned).
-
-    A stored notebook with widget views shows "Error displaying widget:
-    model not found" when reopened; the text/plain (or image) fallback of
-    each such output is kept.
-    """
-    nb.metadata.pop("widgets", None)
-    for cell in nb.cells:
-        if cell.get("cell_type") != "code":
-            continue
-        kept = []
-        for out in cell.get("outputs", []):
-            data = out.get("data")
-            if data is not None:
-                for mime in _WIDGET_MIME:
-                    data.pop(mime, None)
-                if not data:
-                    continue
-            kept.append(out)
-        cell["outputs"] = kept
-    return nb
-
-
-def _seconds(what: str, value) -> float:
-    try:
-        t = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{what} must be a number of seconds >= 0, got {value!r}") from None
-    if not (t >= 0) or t == float("inf"):
-        raise ValueError(f"{what} must be a finite number of seconds >= 0, got {value!r}")
-    return t
-
-
-def cell_timeout(value=None) -> float | None:
-    """The per-cell timeout in s (None: no timeout) from `value`, the environment or the default."""
-    if value is None:
-        value = os.environ.get(TIMEOUT_ENV, CELL_TIMEOUT)
-    return _seconds(f"cell timeout ({TIMEOUT_ENV} or --cell-timeout; 0: none)", value) or None
-
-
-def start_timeout() -> float:
-    """Seconds to wait for a kernel to start (``BVI_KERNEL_START_TIMEOUT``, default 120, > 0)."""
-    t = _seconds(START_TIMEOUT_ENV, os.environ.get(START_TIMEOUT_ENV, 120))
-    if t == 0:
-        raise ValueError(f"{START_TIMEOUT_ENV} must be > 0 s, got 0")
-    return t
-
 
 def lock_timeout(value=None) -> float:
     """Seconds to wait for another run on the same output folder (`value`, ``BVI_LOCK_TIMEOUT`` or 3600; 0: do not wait)."""
     if value is None:
         value = os.environ.get(LOCK_TIMEOUT_ENV, LOCK_TIMEOUT)
-    return _seconds(f"lock timeout ({LOCK_TIMEOUT_ENV} or --lock-timeout; 0: do not wait)", value)
-
-
-def _running_cell(out_nb: Path) -> str:
-    """'cell [i]: first line' of the cell papermill was executing (from its saved copy)."""
-
-    try:
-        nb = nbformat.read(str(out_nb), as_version=4)
-    except Exception:                                  # noqa: BLE001 - best effort for the message
-        return "an unknown cell"
-    last = None
-    for i, cell in enumerate(nb.cells):
-        pm_meta = cell.get("metadata", {}).get("papermill", {})
-        if cell.get("cell_type") == "code" and pm_meta.get("start_time"):
-            last = (i, cell)
-    if last is None:
-        return "the first cell"
-    i, cell = last
-    first = next((ln for ln in cell.source.splitlines() if ln.strip()), "")
-    return f"cell {i + 1} ({first.strip()[:60]!r})"
-
-
-def _describe_failure(exc, out_nb: Path, timeout) -> str:
-    if isinstance(exc, CellTimeoutError):
-        return f"{_running_cell(out_nb)} exceeded the per-cell timeout of {timeout:g} s " \
-               f"(raise it with --cell-timeout or {TIMEOUT_ENV})"
-    if isinstance(exc, DeadKernelError):
-        return f"the kernel died while executing {_running_cell(out_nb)} (out of memory or a crash)"
-    if isinstance(exc, RuntimeError) and "Kernel didn't respond" in str(exc):
-        return f"the kernel did not start: {exc}"
-    cell = getattr(exc, "exec_count", None)
-    ename = getattr(exc, "ename", type(exc).__name__)
-    evalue = getattr(exc, "evalue", str(exc))
-    where = f"cell [{cell}]" if cell is not None else _running_cell(out_nb)
-    return f"{where}: {ename}: {evalue}"
-
-
-@contextmanager
-def environment(**values):
-    """Set environment variables (``str(value)``) inside the block; restore (or remove) them after."""
-    old = {k: os.environ.get(k) for k in values}
-    os.environ.update({k: str(v) for k, v in values.items()})
-    try:
-        yield
-    finally:
-        for k, v in old.items():
-            if v is None:
-                os.environ.pop(k, None)
-            else:
-                os.environ[k] = v
-
-
-def _output_parameters(nb: Path, out: Path) -> dict:
-    """``figure_dir``/``cache_dir`` inside `out` for the notebook parameters that exist."""
-
-    declared = pm.inspect_notebook(str(nb))
-    wanted = {"figure_dir": out / "figures", "cache_dir": out / "cache"}
-    return {k: str(v) for k, v in wanted.items() if k in declared}
-
-
-def run_notebook(nb: Path, out_nb: Path, parameters: dict, timeout) -> str | None:
-    """Execute one notebook; None if it ran, else the failure message."""
-
-    start = start_timeout()
-    out_nb.unlink(missing_ok=True)                # never describe a previous run's copy
-    try:
-        pm.execute_notebook(str(nb), str(out_nb), kernel_name="python3", cwd=str(nb.parent),
-                            parameters=parameters, progress_bar=False, log_output=False,
-                            execution_timeout=timeout, start_timeout=start)
-    except Exception as exc:  # PapermillExecutionError, CellTimeoutError, DeadKernelError, ...
-        return _describe_failure(exc, out_nb, timeout)
-    finally:
-        _strip_saved(out_nb)
-    return None
-
-
-def _strip_saved(out_nb: Path) -> None:
-    """Strip widget state from papermill's saved copy; a copy that cannot be read is reported, not raised
-    (the run's own failure message must not be replaced)."""
-
-    if not out_nb.exists():
-        return
-    try:
-        text = nbformat.writes(strip_widgets(nbformat.read(str(out_nb), as_version=4)))
-        text += "" if text.endswith("\n") else "\n"                   # as nbformat.write
-        write_atomic(out_nb, lambda fh: fh.write(text.encode("utf-8")), mode=out_nb.stat().st_mode & 0o777)
-    except Exception as exc:                           # noqa: BLE001 - a partial copy of a failed run
-        print(f"    note: could not clean {out_nb.name} ({type(exc).__name__}: {exc})", file=sys.stderr)
-
-
-def run_job(nb: Path, out_nb: Path, parameters: dict, timeout, env: dict) -> tuple:
-    """:func:`run_notebook` with `env` set around it; ``(failure message or None, seconds)``.
-    Top-level so that a process pool can run it."""
-    t0 = time.perf_counter()
-    with environment(**env):
-        msg = run_notebook(nb, out_nb, parameters, timeout)
-    return msg, time.perf_counter() - t0
-
-
-def _run_concurrently(jobs, n_jobs, timeout, done):
-    """Run `jobs` in up to `n_jobs` spawned processes, reporting each as it finishes.  Every
-    notebook is bounded by its cell timeouts; a worker process that dies is reported as a failure."""
-    with ProcessPoolExecutor(max_workers=n_jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
-        pending = {}
-        for i, (nb, out_nb, params, env) in enumerate(jobs, 1):
-            print(f"[{i}/{len(jobs)}] {nb.name}: running", flush=True)
-            pending[pool.submit(run_job, nb, out_nb, params, timeout, env)] = (i, nb, out_nb, time.perf_counter())
-        while pending:
-            finished, _ = wait(pending, return_when=FIRST_COMPLETED)
-            for fut in finished:
-                i, nb, out_nb, t0 = pending.pop(fut)
-                try:
-                    msg, seconds = fut.result()
-                except Exception as exc:                    # noqa: BLE001 - BrokenProcessPool, ...
-                    msg, seconds = f"the runner process failed: {type(exc).__name__}: {exc}", time.perf_counter() - t0
-                done(i, nb, out_nb, msg, seconds)
+    return parse_seconds(f"lock timeout ({LOCK_TIMEOUT_ENV} or --lock-timeout; 0: do not wait)", value)
 
 
 def reproduce(notebook_dir=None, out_dir=None, only=None, parameters=None, timeout=None,
@@ -290,27 +116,14 @@ def reproduce(notebook_dir=None, out_dir=None, only=None, parameters=None, timeo
     """
     n_jobs = check_int("n_jobs (-j)", n_jobs, 1)
     in_place = check_bool("in_place", in_place)
-    if parameters is not None and not isinstance(parameters, dict):
-        raise TypeError(f"parameters must be a dict {{name: value}} of papermill parameters, got "
-                        f"{type(parameters).__name__}")
-    if notebook_dir is not None:
-        notebook_dir = check_path("notebook_dir", notebook_dir, must_exist=True)
-    if out_dir is not None:
-        out_dir = check_path("out_dir (--output)", out_dir)
-    if only is not None:
-        only = _check_only(only, Path(notebook_dir or ROOT / "notebooks"))
+    notebook_dir, out_dir, only = _check_paths(notebook_dir, out_dir, only, parameters)
     for what, value, parse in (("timeout (--cell-timeout)", timeout, cell_timeout),
                                ("wait_for_lock (--lock-timeout)", wait_for_lock, lock_timeout)):
         try:
             parse(value)
         except ValueError as exc:
             raise ValueError(f"{what}: {exc}") from None
-    if api is None:
-        setting = os.environ.get(API_ENV, "1")
-        if setting not in ("0", "1"):
-            raise ValueError(f"{API_ENV} must be 0 (no API reference) or 1, got {setting!r}")
-        api = setting == "1"
-
+    api = _api_setting() if api is None else api
     timeout = cell_timeout(timeout)
     wait = lock_timeout(wait_for_lock)
     nb_dir = Path(notebook_dir or ROOT / "notebooks").resolve()
@@ -321,6 +134,28 @@ def reproduce(notebook_dir=None, out_dir=None, only=None, parameters=None, timeo
     except LockTimeout as exc:
         print(f"reproduce: {exc} (--output DIR), or raise --lock-timeout / {LOCK_TIMEOUT_ENV}.", file=sys.stderr)
         return 3
+
+
+def _check_paths(notebook_dir, out_dir, only, parameters) -> tuple:
+    """`notebook_dir` (must exist), `out_dir` and `only` of :func:`reproduce` checked; `parameters` a dict or None."""
+    if parameters is not None and not isinstance(parameters, dict):
+        raise TypeError(f"parameters must be a dict {{name: value}} of papermill parameters, got "
+                        f"{type(parameters).__name__}")
+    if notebook_dir is not None:
+        notebook_dir = check_path("notebook_dir", notebook_dir, must_exist=True)
+    if out_dir is not None:
+        out_dir = check_path("out_dir (--output)", out_dir)
+    if only is not None:
+        only = _check_only(only, Path(notebook_dir or ROOT / "notebooks"))
+    return notebook_dir, out_dir, only
+
+
+def _api_setting() -> bool:
+    """``BVI_API`` (``0`` or ``1``, default 1): whether to write the API reference."""
+    setting = os.environ.get(API_ENV, "1")
+    if setting not in ("0", "1"):
+        raise ValueError(f"{API_ENV} must be 0 (no API reference) or 1, got {setting!r}")
+    return setting == "1"
 
 
 def _check_only(only, nb_dir: Path) -> list:
@@ -351,16 +186,7 @@ def _run_locked(nb_dir: Path, out: Path, out_dir, only, parameters, timeout, in_
 
     warm()
     failures = []
-    jobs = []
-    for nb in notebooks:
-        items_file = items_dir / f"{nb.stem}.jsonl"
-        items_file.unlink(missing_ok=True)
-        redirect = out_dir is not None and not in_place      # stored notebooks keep their relative paths
-        params = dict(_output_parameters(nb, out) if redirect else {}, **(parameters or {}))
-        env = {REPORT_ENV: str(items_file), PANELS_ENV: "static", "BVI_QUIET": os.environ.get("BVI_QUIET", "1")}
-        if n_jobs > 1 and cluster.scheduler_setting() in ("auto", "local"):
-            env[cluster.SCHEDULER_ENV] = "serial"
-        jobs.append((nb, out / "notebooks" / nb.name, params, env))
+    jobs = _jobs(notebooks, out, out_dir, items_dir, parameters, in_place, n_jobs)
 
     def done(i, nb, out_nb, msg, seconds):
         if msg:
@@ -379,7 +205,33 @@ def _run_locked(nb_dir: Path, out: Path, out_dir, only, parameters, timeout, in_
             print(f"[{i}/{len(notebooks)}] {nb.name}: running", flush=True)
             done(i, nb, out_nb, *run_job(nb, out_nb, params, timeout, env))
     else:
-        _run_concurrently(jobs, n_jobs, timeout, done)
+        run_concurrently(jobs, n_jobs, timeout, done)
+    _write_outputs(nb_dir, out, items_dir, notebooks, failures, api)
+    if failures:
+        print("failed notebooks:\n  " + "\n  ".join(failures), file=sys.stderr)
+        return 1
+    return 0
+
+
+def _jobs(notebooks, out: Path, out_dir, items_dir: Path, parameters, in_place: bool, n_jobs: int) -> list:
+    """``(notebook, executed copy, papermill parameters, environment)`` of every notebook; clears
+    each notebook's report items."""
+    jobs = []
+    for nb in notebooks:
+        items_file = items_dir / f"{nb.stem}.jsonl"
+        items_file.unlink(missing_ok=True)
+        redirect = out_dir is not None and not in_place      # stored notebooks keep their relative paths
+        params = dict(output_parameters(nb, out) if redirect else {}, **(parameters or {}))
+        env = {REPORT_ENV: str(items_file), PANELS_ENV: "static", "BVI_QUIET": os.environ.get("BVI_QUIET", "1")}
+        if n_jobs > 1 and cluster.scheduler_setting() in ("auto", "local"):
+            env[cluster.SCHEDULER_ENV] = "serial"
+        jobs.append((nb, out / "notebooks" / nb.name, params, env))
+    return jobs
+
+
+def _write_outputs(nb_dir: Path, out: Path, items_dir: Path, notebooks, failures: list, api: bool) -> None:
+    """The report (from every notebook's items), the API reference (if `api`; a failure is appended
+    to `failures`) and the web pages."""
     items = []
     for f in sorted(items_dir.glob("*.jsonl")):
         items += [json.loads(line) for line in f.read_text(encoding="utf-8").splitlines() if line]
@@ -396,7 +248,3 @@ def _run_locked(nb_dir: Path, out: Path, out_dir, only, parameters, timeout, in_
                        failed={f.split(",")[0] for f in failures}, listed=[p.name for p in sorted(nb_dir.glob("*.ipynb"))],
                        glossary=nb_dir / "glossary.md")
     print(f"web pages: {index}")
-    if failures:
-        print("failed notebooks:\n  " + "\n  ".join(failures), file=sys.stderr)
-        return 1
-    return 0

@@ -224,6 +224,17 @@ def write_site(notebooks, out_dir, items=(), failed=(), listed=(), glossary=None
     site = public_dir(out / "html")
     clean_stale_temporaries(site)                 # pages of a killed run's writer
     pages = [Path(n).name for n in listed] + [Path(n).name for n in notebooks]
+    run_now = _notebook_pages(site, notebooks, failed, pages)
+    copy_assets(site)
+    rows = _index_rows(site, run_now, listed)
+    report_link, glossary_link = _report_and_glossary(site, out, glossary, pages)
+    index = site / "index.html"
+    write_page(index, _index_page(site, rows, items, report_link, glossary_link))
+    return index
+
+
+def _notebook_pages(site: Path, notebooks, failed, pages) -> dict:
+    """Write the page of every executed notebook that exists; {file name: index title, or None if missing}."""
     run_now = {}
     for nb_path in map(Path, notebooks):
         if nb_path.exists():
@@ -233,7 +244,11 @@ def write_site(notebooks, out_dir, items=(), failed=(), listed=(), glossary=None
             run_now[nb_path.name] = title + (" (run FAILED)" if nb_path.name in failed else "")
         else:
             run_now[nb_path.name] = None
-    copy_assets(site)
+    return run_now
+
+
+def _index_rows(site: Path, run_now: dict, listed) -> list:
+    """``(file name, page or None, title)`` of every notebook of the index, those run now first."""
     rows = []
     for name in list(run_now) + [n for n in listed if n not in run_now]:
         page = f"{Path(name).stem}.html"
@@ -245,12 +260,11 @@ def write_site(notebooks, out_dir, items=(), failed=(), listed=(), glossary=None
             rows.append((name, page, "page from an earlier run (not run this time)"))
         else:
             rows.append((name, None, "not run"))
-    total, within = Counter(), Counter()
-    for it in items:
-        total[it["source"]] += 1
-        within[it["source"]] += bool(it["within"])
-    links = "\n".join(f"<li><a href='{html.escape(href)}'>{html.escape(name)}</a> &mdash; {html.escape(title)}</li>"
-                      if href else f"<li>{html.escape(name)} &mdash; {title}</li>" for name, href, title in rows)
+    return rows
+
+
+def _report_and_glossary(site: Path, out: Path, glossary, pages) -> tuple:
+    """Write the report's and the glossary's pages where their sources exist; the index's HTML for each."""
     report_md = out / "report.md"
     if report_md.is_file():
         write_page(site / "report.html", report_page(report_md.read_text(encoding="utf-8")))
@@ -262,10 +276,21 @@ def write_site(notebooks, out_dir, items=(), failed=(), listed=(), glossary=None
         write_page(site / "glossary.html", markdown_page(Path(glossary).read_text(encoding="utf-8"),
                                                          "bvi-lab: glossary", pages))
         glossary_link = "<h2>Glossary</h2>\n<p><a href='glossary.html'>The terms the notebooks use</a>.</p>"
+    return report_link, glossary_link
+
+
+def _index_page(site: Path, rows: list, items, report_link: str, glossary_link: str) -> str:
+    """The HTML of the index: the chapters (`rows`), the report's items per source, glossary, API."""
+    total, within = Counter(), Counter()
+    for it in items:
+        total[it["source"]] += 1
+        within[it["source"]] += bool(it["within"])
+    links = "\n".join(f"<li><a href='{html.escape(href)}'>{html.escape(name)}</a> &mdash; {html.escape(title)}</li>"
+                      if href else f"<li>{html.escape(name)} &mdash; {title}</li>" for name, href, title in rows)
     api = ("<h2>API reference</h2>\n<p><a href='api/index.html'>bvi_lib's modules, classes and functions</a>, "
            "from their docstrings.</p>" if (site / "api" / "index.html").is_file() else "")
     table = "\n".join(f"<tr><td>{html.escape(s)}</td><td>{within[s]}</td><td>{total[s]}</td></tr>" for s in sorted(total))
-    page = f"""<!DOCTYPE html>
+    return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>bvi-lab: the notebooks</title>
 <style>body {{font-family: sans-serif; max-width: 60em; margin: 2em auto; line-height: 1.4}}
 table {{border-collapse: collapse}} td, th {{border: 1px solid #bbb; padding: 0.2em 0.6em; text-align: right}}
@@ -286,6 +311,3 @@ project (<code>python3 -m pip install -r environment.txt</code>) and open them i
 {glossary_link}
 {api}</body></html>
 """
-    index = site / "index.html"
-    write_page(index, page)
-    return index

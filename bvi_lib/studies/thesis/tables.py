@@ -304,24 +304,26 @@ def table_4_3_cells(qc) -> list:
         the thesis's), ``within`` (the rule above) and ``tolerance`` (the
         same rule as a relative tolerance on ``f_hz``).
     """
-    out = []
-    for r in read_table("table_4_3_spectral_peaks"):
-        key = (r["case"], float(r["speed_m_s"]), r["road_class"], r["prestress_pct"])
-        f, S = qc.of(*key)                                                       # S: (n_seeds, n_f)
-        ps = peak_statistics(f, S)
-        ft, St = qc.thesis_of(*key)
-        pt = peak_statistics(ft, St)
-        k_th, k_rep = table_4_3_bin(r["f_hz"], pt.df), table_4_3_bin(pt.f_mode, pt.df)
-        k_roads = np.round(pt.frequencies / pt.df).astype(int)
-        out.append(dict(r, f_mode=ps.f_mode, share=ps.share, within_bin=ps.within_bin(r["f_hz"]), df=ps.df,
-                        amp_median=ps.median(), amp_p5=ps.percentile(5), amp_p95=ps.percentile(95),
-                        amp_rank=ps.rank_of(r["amp"]), n=ps.n,
-                        f_thesis_axis=pt.f_mode, f_true=pt.f_mode / qc.thesis_axis_factor(key[1]), df_thesis_axis=pt.df,
-                        bin_thesis=k_th, bin_reproduced=k_rep, share_thesis_axis=pt.share,
-                        roads_within=float(np.mean(np.abs(k_roads - k_th) <= 1)),
-                        within=abs(k_rep - k_th) <= 1,
-                        tolerance=(pt.df + TABLE_4_3_ROUNDING) / r["f_hz"]))
-    return out
+    return [_table_4_3_row(r, qc) for r in read_table("table_4_3_spectral_peaks")]
+
+
+def _table_4_3_row(r: dict, qc) -> dict:
+    """One row of :func:`table_4_3_cells`: the CSV row `r` with the statistics of its cell in `qc`."""
+    key = (r["case"], float(r["speed_m_s"]), r["road_class"], r["prestress_pct"])
+    f, S = qc.of(*key)                                                       # S: (n_seeds, n_f)
+    ps = peak_statistics(f, S)
+    ft, St = qc.thesis_of(*key)
+    pt = peak_statistics(ft, St)
+    k_th, k_rep = table_4_3_bin(r["f_hz"], pt.df), table_4_3_bin(pt.f_mode, pt.df)
+    k_roads = np.round(pt.frequencies / pt.df).astype(int)
+    return dict(r, f_mode=ps.f_mode, share=ps.share, within_bin=ps.within_bin(r["f_hz"]), df=ps.df,
+                amp_median=ps.median(), amp_p5=ps.percentile(5), amp_p95=ps.percentile(95),
+                amp_rank=ps.rank_of(r["amp"]), n=ps.n,
+                f_thesis_axis=pt.f_mode, f_true=pt.f_mode / qc.thesis_axis_factor(key[1]), df_thesis_axis=pt.df,
+                bin_thesis=k_th, bin_reproduced=k_rep, share_thesis_axis=pt.share,
+                roads_within=float(np.mean(np.abs(k_roads - k_th) <= 1)),
+                within=abs(k_rep - k_th) <= 1,
+                tolerance=(pt.df + TABLE_4_3_ROUNDING) / r["f_hz"])
 
 
 def table_4_3_frame(cells) -> pd.DataFrame:
