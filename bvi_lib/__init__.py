@@ -13,7 +13,6 @@ process that imports the package (3.6 -> 1.7 s on a 2-core Xeon at 2.6 GHz,
 load 15) and took its memory from 228 to 144 MiB.
 """
 import importlib
-import importlib.util
 import sys
 import types
 
@@ -22,6 +21,7 @@ from . import moved
 moved.install()                 # old module paths (before issue 23's layer folders) keep working
 
 from .infra import cache             # noqa: E402
+from .infra import lazy as _lazy
 from .model.bridge import Bridge, G, Prestress
 from .infra.cache import cached
 from .solve.metrics import (amplitude_spectrum, detectability, extremes, impact_factor, linear_r2, peak_error, peak_statistics, rms,
@@ -65,17 +65,9 @@ __all__ = [
 _LAZY = {"sweep": "infra.sweep", "SweepError": "infra.sweep", "SweepResult": "infra.sweep"}
 
 
-def __getattr__(name):
-    """``bvi_lib.<name>`` for the lazily imported names (:data:`_LAZY`) and submodules (``thesis``,
-    ``plotting``, ``identify``...), imported on first access and then kept as ordinary attributes."""
-    if name in _LAZY:
-        value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
-    elif not name.startswith("_") and importlib.util.find_spec(f"{__name__}.{name}") is not None:
-        value = importlib.import_module(f".{name}", __name__)
-    else:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    globals()[name] = value
-    return value
+#: ``bvi_lib.<name>`` for the names of :data:`_LAZY` and any public submodule (``thesis``, ``plotting``,
+#: ``identify``...), imported on first access and then kept as ordinary attributes.
+__getattr__ = _lazy.lazy_getattr(__name__, _LAZY, any_submodule=True)
 
 
 def __dir__():

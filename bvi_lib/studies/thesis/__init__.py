@@ -21,8 +21,7 @@ the names they export) are imported on first use (:func:`__getattr__`):
 the studies, tables and panels bring pandas, ipywidgets and IPython, which
 a crossing does not need.
 """
-import importlib
-
+from ...infra.lazy import lazy_getattr as _lazy_getattr
 from .params import (
                      A_T21,
                      CH2_DT,
@@ -87,16 +86,8 @@ _LAZY = {
 _MODULES = ("calibration", "figures", "panels", "peaks", "studies", "tables")
 
 
-def __getattr__(name):
-    """The modules of :data:`_MODULES` and the names of :data:`_LAZY`, imported on first access."""
-    if name in _MODULES:
-        value = importlib.import_module(f".{name}", __name__)
-    elif name in _LAZY:
-        value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
-    else:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    globals()[name] = value
-    return value
+#: The modules of :data:`_MODULES` and the names of :data:`_LAZY`, imported on first access.
+__getattr__ = _lazy_getattr(__name__, _LAZY, _MODULES)
 
 
 def __dir__():
