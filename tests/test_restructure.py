@@ -44,6 +44,14 @@ def test_module_map():
     ("bvi_lib.model.road", "bvi_lib.model.road"),                             # idempotent
     ("see bvi_lib/vehicles.py and bvi_lib/thesis/", "see bvi_lib/model/vehicles.py and bvi_lib/studies/thesis/"),
     ('root / "bvi_lib" / "cache.py"', 'root / "bvi_lib" / "infra" / "cache.py"'),
+    # API-reference links in Markdown (notebook cells, README): a module page and a page inside a package
+    ("[`bvi.simulate`](../output/html/api/bvi_lib/simulate.html#simulate)",
+     "[`bvi.simulate`](../output/html/api/bvi_lib/solve/simulate.html#simulate)"),
+    ("([`THESIS_S1`](../output/html/api/bvi_lib/thesis/params.html#THESIS_S1))",
+     "([`THESIS_S1`](../output/html/api/bvi_lib/studies/thesis/params.html#THESIS_S1))"),
+    ("`../output/html/api/bvi_lib/<module>.html#<name>`", "`../output/html/api/bvi_lib/<module>.html#<name>`"),
+    ("api/bvi_lib.html api/bvi_lib/solve/simulate.html", "api/bvi_lib.html api/bvi_lib/solve/simulate.html"),
+    ("myapi/bvi_lib/simulate.html", "myapi/bvi_lib/simulate.html"),
 ])
 def test_names_and_paths(text, expected):
     assert rs.rewrite_names(text)[0] == expected
@@ -107,3 +115,25 @@ def test_refuses_a_dirty_tree_and_a_module_it_does_not_know(tmp_path):
     assert run.returncode != 0 and "not clean" in run.stderr
     status = subprocess.run(["git", "status", "--porcelain"], cwd=clone, capture_output=True, text=True).stdout
     assert status.strip() == "M README.md"
+
+
+def test_api_links_in_a_notebooks_markdown_cell():
+    """The lead fixed these links by hand after the first run (commit dfd558f): a Markdown cell's
+    API links and dotted names are rewritten, a code cell's source too, outputs are untouched
+    (expected texts written out by hand)."""
+    import json
+    nb = {"cells": [
+        {"cell_type": "markdown", "metadata": {}, "source": [
+            "| $w_0$ | camber | [`bvi.prestress_camber`](../output/html/api/bvi_lib/statics.html#prestress_camber) |\n",
+            "see [`bvi_lib.thesis.params.THESIS_S1`](../output/html/api/bvi_lib/thesis/params.html#THESIS_S1)"]},
+        {"cell_type": "code", "metadata": {}, "execution_count": 1, "source": ["import bvi_lib.road as r"],
+         "outputs": [{"output_type": "stream", "name": "stdout", "text": ["api/bvi_lib/road.html\n"]}]}],
+        "metadata": {}, "nbformat": 4, "nbformat_minor": 5}
+    got, changes = rs.rewrite_notebook(json.dumps(nb, indent=1))
+    cells = json.loads(got)["cells"]
+    assert cells[0]["source"] == [
+        "| $w_0$ | camber | [`bvi.prestress_camber`](../output/html/api/bvi_lib/model/statics.html#prestress_camber) |\n",
+        "see [`bvi_lib.studies.thesis.params.THESIS_S1`](../output/html/api/bvi_lib/studies/thesis/params.html#THESIS_S1)"]
+    assert cells[1]["source"] == ["import bvi_lib.model.road as r"]
+    assert cells[1]["outputs"][0]["text"] == ["api/bvi_lib/road.html\n"]
+    assert len(changes) == 4

@@ -17,7 +17,8 @@ What it does (the layers are documented in tests/test_layers.py, which enforces 
 2. rewrites the relative imports inside bvi_lib (from the AST: every ``from .x import`` at any depth,
    computed from the file's old and new place), ``from . import a, b`` split by target package;
 3. rewrites the absolute names ``bvi_lib.<old>`` (``import``/``from`` statements, dotted uses,
-   ``:mod:`` roles, docstrings) and paths ``bvi_lib/<old>.py`` in bvi_lib/, tests/, tools/,
+   ``:mod:`` roles, docstrings), paths ``bvi_lib/<old>.py`` and API-reference links
+   ``api/bvi_lib/<old>.html`` (:data:`API_RE`) in bvi_lib/, tests/, tools/,
    README.md, data/README.md, conftest.py and the notebooks' *source* cells (outputs untouched);
    ``bvi_lib.simulate``/``bvi_lib.sweep`` only where they name the module (the facade's
    functions keep their names);
@@ -262,6 +263,13 @@ NAME_RE = re.compile(r"(?P<pre>(?:(?<![\w.])import\s+|:mod:`~?|import_module\([\
 PATH_RE = re.compile(r"(?<![\w/])bvi_lib/(?P<old>" + "|".join(re.escape(n) for n in _old_names()) +
                      r")(?P<suffix>\.py\b|/)")
 
+#: Links into the API reference (pdoc's pages mirror the module tree): ``api/bvi_lib/<old>.html`` and
+#: ``api/bvi_lib/<old package>/...``, in the notebooks' Markdown cells and the README
+#: (``../output/html/api/bvi_lib/simulate.html#simulate``).  PATH_RE leaves them alone: it wants a
+#: ``.py`` or a folder, and no ``/`` before ``bvi_lib``.
+API_RE = re.compile(r"(?<![\w])api/bvi_lib/(?P<old>" + "|".join(re.escape(n) for n in _old_names()) +
+                    r")(?P<suffix>\.html\b|/)")
+
 JOINED_RE = re.compile(r'"bvi_lib"\s*/\s*"(?P<old>' + "|".join(re.escape(n) for n in _old_names()) +
                        r')(?P<suffix>\.py)?"')
 
@@ -287,8 +295,13 @@ def rewrite_names(text: str) -> tuple:
         changes.append(f'"bvi_lib" / "{m.group("old")}" -> {"/".join(parts)}')
         return '"bvi_lib" / ' + " / ".join(f'"{p}"' for p in parts[:-1]) + f' / "{parts[-1]}{m.group("suffix") or ""}"'
 
+    def api_link(m):
+        changes.append(f"api/bvi_lib/{m.group('old')} -> api/bvi_lib/{MAPPING[m.group('old')].replace('.', '/')}")
+        return f"api/bvi_lib/{MAPPING[m.group('old')].replace('.', '/')}{m.group('suffix')}"
+
     text = NAME_RE.sub(name, text)
     text = PATH_RE.sub(path, text)
+    text = API_RE.sub(api_link, text)
     text = JOINED_RE.sub(joined, text)
     return text, changes
 
