@@ -5,6 +5,7 @@ The application: reproduce (the runner), the report, the bench, serving the dash
 Its modules may import this layer and the layers below it only (tests/test_layers.py):
 
 - :mod:`.bench`
+- :mod:`.notebook_run` (running one notebook with papermill)
 - :mod:`.report`
 - :mod:`.reproduce`
 - :mod:`.serve`

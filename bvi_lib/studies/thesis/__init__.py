@@ -7,8 +7,10 @@ One job per module:
   quarter cars, the chapters' settings;
 - :mod:`.tables` -- the thesis's tables reproduced cell by cell;
 - :mod:`.studies` -- the chapter studies (a Chapter 2 and a Chapter 3
-  crossing, the roughness and quarter-car Monte Carlo sweeps);
-- :mod:`.figures` -- the thesis's figures drawn from those results;
+  crossing, :mod:`.crossings`; the roughness and quarter-car Monte Carlo sweeps,
+  :mod:`.roughness_mc`, :mod:`.quarter_car_mc`);
+- :mod:`.figures` -- the thesis's figures drawn from those results (one module per
+  chapter, :mod:`.figures_ch2` ... :mod:`.figures_ch4`, and the shared :mod:`.figure_style`);
 - :mod:`.calibration` -- recovering the unprinted half-car geometry;
 - :mod:`.panels` -- the chapter notebooks' live panels.
 
