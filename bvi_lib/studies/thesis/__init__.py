@@ -7,8 +7,10 @@ One job per module:
   quarter cars, the chapters' settings;
 - :mod:`.tables` -- the thesis's tables reproduced cell by cell;
 - :mod:`.studies` -- the chapter studies (a Chapter 2 and a Chapter 3
-  crossing, the roughness and quarter-car Monte Carlo sweeps);
-- :mod:`.figures` -- the thesis's figures drawn from those results;
+  crossing, :mod:`.crossings`; the roughness and quarter-car Monte Carlo sweeps,
+  :mod:`.roughness_mc`, :mod:`.quarter_car_mc`);
+- :mod:`.figures` -- the thesis's figures drawn from those results (one module per
+  chapter, :mod:`.figures_ch2` ... :mod:`.figures_ch4`, and the shared :mod:`.figure_style`);
 - :mod:`.calibration` -- recovering the unprinted half-car geometry;
 - :mod:`.panels` -- the chapter notebooks' live panels.
 
@@ -21,8 +23,7 @@ the names they export) are imported on first use (:func:`__getattr__`):
 the studies, tables and panels bring pandas, ipywidgets and IPython, which
 a crossing does not need.
 """
-import importlib
-
+from ...infra.lazy import lazy_getattr as _lazy_getattr
 from .params import (
                      A_T21,
                      CH2_DT,
@@ -87,16 +88,8 @@ _LAZY = {
 _MODULES = ("calibration", "figures", "panels", "peaks", "studies", "tables")
 
 
-def __getattr__(name):
-    """The modules of :data:`_MODULES` and the names of :data:`_LAZY`, imported on first access."""
-    if name in _MODULES:
-        value = importlib.import_module(f".{name}", __name__)
-    elif name in _LAZY:
-        value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
-    else:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    globals()[name] = value
-    return value
+#: The modules of :data:`_MODULES` and the names of :data:`_LAZY`, imported on first access.
+__getattr__ = _lazy_getattr(__name__, _LAZY, _MODULES)
 
 
 def __dir__():
