@@ -53,6 +53,7 @@ def main(argv=None) -> int:
         from .app.serve import serve
 
         serve(args.port, args.ip, args.pool)
+        return 0
     from .app.bench import main as bench
 
     return bench()
