@@ -1,9 +1,17 @@
 """Bridge and Prestress: geometry, derived quantities, input validation."""
+import os
+
 import numpy as np
 import pytest
 
 import bvi_lib as bvi
 from conftest import EI_T21, M_T21
+
+#: True under mutation testing (tools/mutate.py): mutmut 3 sets MUTANT_UNDER_TEST in every process
+#: it runs tests in (to "" for the clean run).  Its trampoline wraps each mutated function in one
+#: more frame, so a warning's ``stacklevel`` points inside mutmut, not at the caller: the checks
+#: that a warning names the caller's line are not made there (everything else is).
+UNDER_MUTMUT = "MUTANT_UNDER_TEST" in os.environ
 
 
 def test_prestress_from_eccentricity():
@@ -100,7 +108,7 @@ def test_high_damping_warns_above_20_percent_at_the_callers_line():
         bvi.Bridge(spans=[18.0], EI=1e9, m=1e3, zeta=0.2)                 # the threshold itself: no warning
     with pytest.warns(UserWarning, match="zeta = 0.25 is far above") as rec:
         bvi.Bridge(spans=[18.0], EI=1e9, m=1e3, zeta=0.25)
-    assert rec[0].filename == __file__                                  # stacklevel points at the caller
+    assert UNDER_MUTMUT or rec[0].filename == __file__                  # stacklevel points at the caller
 
 
 def test_settlement_limits_use_the_spans_beside_the_support():
@@ -116,7 +124,7 @@ def test_settlement_limits_use_the_spans_beside_the_support():
         bvi.Bridge(spans=[18.0, 18.0], EI=1e9, m=1e3, settlement={3: 0.01})
     with pytest.warns(UserWarning, match=r"support 1: angular distortion 0.02 exceeds the AASHTO limit 0.004") as rec:
         bvi.Bridge(spans=[10.0, 30.0, 30.0], EI=1e9, m=1e3, settlement={1: 0.2})
-    assert rec[0].filename == __file__
+    assert UNDER_MUTMUT or rec[0].filename == __file__                  # (not under mutmut: see UNDER_MUTMUT)
     with warnings.catch_warnings():
         warnings.simplefilter("error")                                   # exactly at the limit: legal, silent
         bvi.Bridge(spans=[10.0, 30.0, 30.0], EI=1e9, m=1e3, settlement={3: 0.12})
@@ -133,7 +141,7 @@ def test_near_buckling_warning_states_the_fraction_and_the_amplification():
     P_cr = np.pi**2 * EI / L**2
     with pytest.warns(UserWarning, match=r"is 95 % of the buckling load .* amplified 20x") as rec:
         bvi.Bridge(spans=[L], EI=EI, m=1e3, prestress=bvi.Prestress(P=0.95 * P_cr))
-    assert rec[0].filename == __file__
+    assert UNDER_MUTMUT or rec[0].filename == __file__                  # (not under mutmut: see UNDER_MUTMUT)
     import warnings
 
     with warnings.catch_warnings():

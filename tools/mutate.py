@@ -39,11 +39,14 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 
-#: The physics core and the unit tests that exercise each module.
+#: The physics core and the unit tests that exercise each module: every test file (or test) that
+#: calls the module's functions, so that mutmut's stats run maps each function to a test ("no
+#: tests" would otherwise be a false survivor); the quick tier only (``-m "not slow"``, below).
 CORE = {
-    "bridge": ["tests/test_bridge.py", "tests/test_bad_input.py"],
+    "bridge": ["tests/test_bridge.py", "tests/test_bad_input.py", "tests/test_fe.py", "tests/test_modal.py"],
     "statics": ["tests/test_statics.py"],
-    "modal": ["tests/test_modal.py"],
+    "modal": ["tests/test_modal.py", "tests/test_statics.py", "tests/test_bad_input.py",
+              "tests/test_plotting.py::test_plot_modes_draws_the_shapes_and_overlays"],
     "fe": ["tests/test_fe.py"],
     "admissible": ["tests/test_admissible.py"],
     "newmark": ["tests/test_newmark.py"],
@@ -52,6 +55,31 @@ CORE = {
     "metrics": ["tests/test_metrics.py"],
     "identify": ["tests/test_identify.py"],
 }
+
+#: Extra environment per module (none now).  newmark runs compiled: mutmut forks every mutant's test
+#: run from the process that ran the stats run, so the numba kernels compiled there (about 3 min
+#: once, under load) are inherited, not recompiled; with NUMBA_DISABLE_JIT=1 test_newmark.py still
+#: passes (23 tests) but takes 329 s interpreted, about that for every mutant of run_coupled.
+ENV: dict = {}
+
+#: Appended to the copy's tests/conftest.py (never the repository's): the in-process memos are
+#: emptied before every test.  mutmut forks each mutant's test run from the process that ran the
+#: stats run, so a memo filled there would hand the mutant the unmutated result (a false survivor),
+#: and in the stats run only the first test to compute a basis would be mapped to the functions
+#: that compute it.
+FRESH_MEMOS = '''
+
+@pytest.fixture(autouse=True)
+def _mutmut_fresh_memos():
+    """tools/mutate.py: every test computes its modal bases, buckling loads and likelihood tables."""
+    from bvi_lib.analysis import identify
+    from bvi_lib.model import fe, modal
+
+    modal.clear_memory()
+    identify.clear_memory()
+    fe._BUCKLING.clear()                     # no clear function; this copy only
+    yield
+'''
 
 #: Each module's file below bvi_lib/, without .py (issue 23, tools/restructure.py).
 PATH = {
@@ -98,6 +126,8 @@ def workspace(dest: Path, module: str, tests: list) -> Path:
     for d in ("bvi_lib", "tests", "data"):
         shutil.copytree(ROOT / d, dest / d, ignore=shutil.ignore_patterns("__pycache__"))
     shutil.copy2(ROOT / "conftest.py", dest / "conftest.py")
+    with open(dest / "tests" / "conftest.py", "a", encoding="utf-8") as fh:
+        fh.write(FRESH_MEMOS)
     text = (ROOT / "pyproject.toml").read_text(encoding="utf-8")
     text = text.replace('testpaths = ["tests", "notebooks"]', 'testpaths = ["tests"]')
     text = text.replace("--nbval-lax --nbval-current-env ", "")
@@ -107,7 +137,7 @@ def workspace(dest: Path, module: str, tests: list) -> Path:
              f'only_mutate = ["bvi_lib/{PATH[module]}.py"]\n'
              'also_copy = ["data/", "conftest.py"]\n'
              f"pytest_add_cli_args_test_selection = [{quoted}]\n"
-             'pytest_add_cli_args = ["-x", "-q", "-p", "no:randomly"]\n'
+             'pytest_add_cli_args = ["-x", "-q", "-p", "no:randomly", "-m", "not slow"]\n'
              "use_git_change_detection = false\n")
     (dest / "pyproject.toml").write_text(text, encoding="utf-8")
     return dest
@@ -119,8 +149,8 @@ def _mutmut(*args, cwd: Path, timeout: float = 600.0) -> str:
     return proc.stdout + proc.stderr
 
 
-def _env(cwd: Path) -> dict:
-    env = dict(os.environ, BVI_QUIET="1", BVI_DASK_SCHEDULER="serial", PYTHONPATH=str(cwd))
+def _env(cwd: Path, module: str = "") -> dict:
+    env = dict(os.environ, BVI_QUIET="1", BVI_DASK_SCHEDULER="serial", PYTHONPATH=str(cwd), **ENV.get(module, {}))
     env.pop("CI", None)
     return env
 
@@ -131,7 +161,7 @@ def run_module(module: str, tests: list, budget: float, out: Path) -> dict:
         work = workspace(Path(tmp), module, tests)
         log = open(out / f"{module}.run.log", "w")
         proc = subprocess.Popen([sys.executable, "-m", "mutmut", "run", "--max-children", "1"], cwd=work,
-                                env=_env(work), stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+                                env=_env(work, module), stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
         t0 = time.monotonic()
         try:
             proc.wait(timeout=budget)
