@@ -259,3 +259,52 @@ def test_passes_take_a_child_stream_seed():
     for bad in ([], [0, -1]):
         with pytest.raises(ValueError, match="seed"):
             model.passes(70.0, 1, bad)
+
+
+def _small_drive_by():
+    """A 12 m span whose prestress scales with the level (2 MN at 100 %, e = 0.2 m), a light quarter
+    car, a 40 m class-A road: a pass of ~200 steps, so the whole pipeline runs in the quick tier."""
+    car = bvi.QuarterCar(mv=800.0, kv=3.0e4, cv=400.0)
+    bridge_of = lambda pct: bvi.Bridge(spans=[12.0], EI=8e8, m=1500.0, zeta=0.02,      # noqa: E731
+                                       prestress=bvi.Prestress(P=2e4 * pct, e=0.2))
+    road_of = lambda seed: bvi.RoadProfile("A", 40.0, seed=seed, amplitude="iso")      # noqa: E731
+    return car, bridge_of, road_of
+
+
+def test_prestress_posterior_is_its_documented_steps():
+    """Mutation testing (identify.prestress_posterior; its own test is slow): the one-call API equals
+    the steps of the module docstring done by hand -- a PassModel with every setting passed on, its
+    synthetic_likelihood, the features of each pass, posterior() -- with every setting away from its
+    default (so a dropped or swapped argument changes the result); a single 1-D record is one pass;
+    levels beyond the simulated table warn (at the caller's line) that mu is extrapolated."""
+    car, bridge_of, road_of = _small_drive_by()
+    settings = dict(noise_std=0.01, band=(0.5, 6.0), n_bands=3, response="contact", n_modes=2,
+                    approach_length=2.0, initial="none")
+    model = identify.PassModel(car, 12.0, 4e-3, bridge_of, road_of, **settings)
+    passes = model.passes(60.0, 2, 21)
+    levels = np.arange(0.0, 121.0, 10.0)
+    table = np.array([0.0, 30.0, 60.0, 90.0, 120.0])
+    identify.clear_memory()
+    post = identify.prestress_posterior(passes, car, 12.0, 4e-3, bridge_of, road_of, levels, n_sims=8,
+                                        table_levels=table, seed=3, **settings)
+    lik = identify.synthetic_likelihood(model, table, n_sims=8, seed=3)
+    assert post.likelihood is lik                                       # the same table (memo key = settings)
+    by_hand = identify.posterior(np.array([model.features(r) for r in passes]), lik, levels)
+    np.testing.assert_allclose(post.density, by_hand.density, rtol=1e-12, atol=0)
+    assert post.n_passes == 2 and lik.samples.shape == (5, 8, 3) and lik.settings["seed_root"] == 3
+    one = identify.prestress_posterior(passes[0], car, 12.0, 4e-3, bridge_of, road_of, levels, n_sims=8,
+                                       table_levels=table, seed=3, **settings)
+    assert one.n_passes == 1
+    np.testing.assert_allclose(one.density, identify.posterior(model.features(passes[0])[None], lik, levels).density,
+                               rtol=1e-12, atol=0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")                                  # levels inside the table: silent
+        identify.prestress_posterior(passes, car, 12.0, 4e-3, bridge_of, road_of, levels[1:-1], n_sims=8,
+                                     table_levels=table, seed=3, **settings)
+    with pytest.warns(UserWarning, match=r"levels 0-130 % extend beyond the simulated table 0-120 %") as rec:
+        identify.prestress_posterior(passes, car, 12.0, 4e-3, bridge_of, road_of, np.arange(0.0, 131.0, 10.0),
+                                     n_sims=8, table_levels=table, seed=3, **settings)
+    assert "MUTANT_UNDER_TEST" in __import__("os").environ or rec[0].filename == __file__
+    with pytest.warns(UserWarning, match=r"levels 0-120 % extend beyond the simulated table 30-120 %"):
+        identify.prestress_posterior(passes, car, 12.0, 4e-3, bridge_of, road_of, levels, n_sims=8,
+                                     table_levels=np.linspace(30.0, 120.0, 5), seed=3, **settings)

@@ -109,3 +109,48 @@ def test_modal_analysis_memo_is_keyed_on_every_parameter():
     assert bvi.modal_analysis(make(), 4, "fe", n_elements=20) is not a
     modal.clear_memory()
     assert bvi.modal_analysis(make(), 4, "fe") is not a
+
+
+def _sine_modes(spans, n_modes, EI, m):
+    """Closed form of hinged (simply supported) spans: mode i of span s is
+    ``W = sqrt(2 / (m L_s)) sin(i pi (x - x_s) / L_s)`` (mass-normalised, first lobe upward) with
+    ``omega = (i pi / L_s)^2 sqrt(EI / m)``; all spans' modes in ascending frequency."""
+    x0 = np.concatenate([[0.0], np.cumsum(spans)])
+    modes = sorted(((i * np.pi / L) ** 2 * np.sqrt(EI / m), s, i) for s, L in enumerate(spans) for i in range(1, 9))
+    return [(w, x0[s], spans[s], i) for w, s, i in modes[:n_modes]]
+
+
+@pytest.mark.parametrize("method", ["ritz", "fe"])
+@pytest.mark.parametrize("spans", [[18.0], [18.0, 11.0]])
+def test_generalised_loads_match_the_sine_modes(method, spans):
+    """Mutation testing (ModalBasis.uniform_load / end_moment_load / shapes, fast; the statics tests
+    that use them are slow): on hinged spans the loads have closed forms -- ``int q W_i dx =
+    q sqrt(2/(m L)) 2 L / (i pi)`` for odd i, 0 for even i; ``Mo [W_i'(x_s) - W_i'(x_s + L)] =
+    Mo sqrt(2/(m L)) (i pi / L) (1 - cos i pi)`` on mode i's own span, and nothing from the other span."""
+    b = bvi.Bridge(spans=spans, EI=EI_T21, m=M_T21, continuous=False)
+    modes = bvi.modal_analysis(b, 6, method)
+    exact = _sine_modes(spans, 6, EI_T21, M_T21)
+    np.testing.assert_allclose(modes.omega, [e[0] for e in exact], rtol=1e-6)
+    q, Mo = -9.81 * M_T21, 2.5e6
+    amp = np.array([np.sqrt(2 / (M_T21 * L)) for _, _, L, _ in exact])
+    odd = np.array([1.0 - np.cos(i * np.pi) for *_, i in exact])                       # 2 or 0
+    np.testing.assert_allclose(modes.uniform_load(q), q * amp * odd * [L / (i * np.pi) for *_, L, i in exact],
+                               rtol=1e-6, atol=1e-9 * abs(q) * amp.max() * max(spans))
+    np.testing.assert_allclose(modes.end_moment_load(Mo), Mo * amp * odd * [i * np.pi / L for *_, L, i in exact],
+                               rtol=1e-5, atol=1e-7 * abs(Mo) * amp.max())
+    x = np.array([e[1] + 0.3 * e[2] for e in exact])                                   # inside each mode's span
+    W = modes.shapes(x)
+    for j, (_, xs, L, i) in enumerate(exact):
+        other = np.array([(e[1] != xs) for e in exact])                                # points on the other span
+        np.testing.assert_allclose(W[j, ~other], np.sqrt(2 / (M_T21 * L)) * np.sin(i * np.pi * (x[~other] - xs) / L),
+                                   rtol=1e-6, atol=1e-9)
+        np.testing.assert_array_equal(W[j, other], 0.0)
+    np.testing.assert_allclose(modes.point_load(x[:2], [3.0, -2.0]), W[:, :2] @ [3.0, -2.0], rtol=1e-14)
+
+
+def test_repr_states_method_size_and_the_first_five_frequencies():
+    """repr: method, number of modes and the first five frequencies to 1 mHz; here the closed form
+    of one simply supported 20 m span with sqrt(EI/m) = 1000 m^2/s: f_i = (i pi / 20)^2 1000 / (2 pi)."""
+    modes = bvi.modal_analysis(bvi.Bridge(spans=[20.0], EI=4e9, m=4000.0), 6, "fe")
+    f = [(i * np.pi / 20.0) ** 2 * 1000.0 / (2 * np.pi) for i in range(1, 6)]
+    assert repr(modes) == f"ModalBasis(method='fe', n_modes=6, f=[{', '.join(f'{v:.3f}' for v in f)}, ...] Hz)"

@@ -155,38 +155,62 @@ def _env(cwd: Path, module: str = "") -> dict:
     return env
 
 
-def run_module(module: str, tests: list, budget: float, out: Path) -> dict:
-    """Mutate one module for at most `budget` s; ``{status: [mutant names]}`` and the survivors' diffs."""
-    with tempfile.TemporaryDirectory(prefix=f"bvi-mutmut-{module}-") as tmp:
-        work = workspace(Path(tmp), module, tests)
-        log = open(out / f"{module}.run.log", "w")
-        proc = subprocess.Popen([sys.executable, "-m", "mutmut", "run", "--max-children", "1"], cwd=work,
-                                env=_env(work, module), stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
-        t0 = time.monotonic()
-        try:
-            proc.wait(timeout=budget)
-            finished = True
-        except subprocess.TimeoutExpired:
-            finished = False
-        finally:                                   # also on Ctrl-C / SIGTERM: never leave mutmut running
-            if proc.poll() is None:
-                os.killpg(proc.pid, signal.SIGTERM)
-                try:
-                    proc.wait(timeout=30)
-                except subprocess.TimeoutExpired:
-                    os.killpg(proc.pid, signal.SIGKILL)
-                    proc.wait(timeout=30)
-            log.close()
-        seconds = time.monotonic() - t0
-        listing = _mutmut("results", "--all", "true", cwd=work)
-        status = {}
-        for line in listing.splitlines():
-            m = re.match(r"\s*(\S+__mutmut_\d+): (.+)$", line)
-            if m:
-                status.setdefault(m.group(2).strip(), []).append(m.group(1))
-        survivors = status.get("survived", [])
-        diffs = [f"# {name}\n{_mutmut('show', name, cwd=work)}" for name in survivors]
-        (out / f"{module}.survivors.txt").write_text("\n".join(diffs), encoding="utf-8")
+def refresh_tests(work: Path) -> None:
+    """Copy the repository's tests into an existing mutmut copy (``--work``; its sources stay as they were)."""
+    shutil.copytree(ROOT / "tests", work / "tests", ignore=shutil.ignore_patterns("__pycache__"), dirs_exist_ok=True)
+    with open(work / "tests" / "conftest.py", "a", encoding="utf-8") as fh:
+        fh.write(FRESH_MEMOS)
+
+
+def run_module(module: str, tests: list, budget: float, out: Path, keep: Path | None = None) -> dict:
+    """Mutate one module for at most `budget` s; ``{status: [mutant names]}`` and the survivors' diffs.
+
+    With `keep`, the copy lives in ``keep/<module>`` and is kept: a second run there resumes (finished
+    mutants keep their results; the tests are refreshed from the repository, and mutmut runs the
+    stats of the new tests and reruns the survivors and "no tests" mutants of the functions they call).
+    """
+    if keep is None:
+        with tempfile.TemporaryDirectory(prefix=f"bvi-mutmut-{module}-") as tmp:
+            return _run_in(workspace(Path(tmp), module, tests), module, budget, out)
+    work = keep / module
+    if (work / "mutants").is_dir():
+        refresh_tests(work)
+    else:
+        work.mkdir(parents=True, exist_ok=True)
+        workspace(work, module, tests)
+    return _run_in(work, module, budget, out)
+
+
+def _run_in(work: Path, module: str, budget: float, out: Path) -> dict:
+    """``mutmut run`` in the copy `work` for at most `budget` s, then its results and survivors."""
+    log = open(out / f"{module}.run.log", "w")
+    proc = subprocess.Popen([sys.executable, "-m", "mutmut", "run", "--max-children", "1"], cwd=work,
+                            env=_env(work, module), stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    t0 = time.monotonic()
+    try:
+        proc.wait(timeout=budget)
+        finished = True
+    except subprocess.TimeoutExpired:
+        finished = False
+    finally:                                   # also on Ctrl-C / SIGTERM: never leave mutmut running
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGTERM)
+            try:
+                proc.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                os.killpg(proc.pid, signal.SIGKILL)
+                proc.wait(timeout=30)
+        log.close()
+    seconds = time.monotonic() - t0
+    listing = _mutmut("results", "--all", "true", cwd=work)
+    status = {}
+    for line in listing.splitlines():
+        m = re.match(r"\s*(\S+__mutmut_\d+): (.+)$", line)
+        if m:
+            status.setdefault(m.group(2).strip(), []).append(m.group(1))
+    survivors = status.get("survived", [])
+    diffs = [f"# {name}\n{_mutmut('show', name, cwd=work)}" for name in survivors]
+    (out / f"{module}.survivors.txt").write_text("\n".join(diffs), encoding="utf-8")
     return {"module": module, "finished": finished, "seconds": seconds, "status": status, "diffs": diffs}
 
 
@@ -203,6 +227,8 @@ def main(argv=None) -> int:
     ap.add_argument("--budget", type=float, default=300.0, help="seconds of mutmut per module (default 300)")
     ap.add_argument("--tests", nargs="*", help="test files to run instead of the module's default ones")
     ap.add_argument("--out", default=None, help="folder for the logs and survivors (default: a temporary one)")
+    ap.add_argument("--work", default=None, help="keep each module's mutmut copy in WORK/<module> (outside the "
+                    "repository) and resume an existing one")
     ap.add_argument("--list", action="store_true", help="list the modules and their default tests")
     args = ap.parse_args(argv)
     if args.list or not args.modules:
@@ -219,8 +245,11 @@ def main(argv=None) -> int:
     if out == ROOT or ROOT in out.parents:
         ap.error(f"--out must lie outside the repository {ROOT} (mutation runs never write the tree)")
     out.mkdir(parents=True, exist_ok=True)
+    keep = Path(args.work).resolve() if args.work else None
+    if keep is not None and (keep == ROOT or ROOT in keep.parents):
+        ap.error(f"--work must lie outside the repository {ROOT}")
     for mod in args.modules:
-        r = run_module(mod, args.tests or CORE[mod], args.budget, out)
+        r = run_module(mod, args.tests or CORE[mod], args.budget, out, keep)
         counts = ", ".join(f"{len(v)} {k}" for k, v in sorted(r["status"].items()))
         print(f"{mod}: {counts or 'no mutants run'} in {r['seconds']:.0f} s"
               f"{'' if r['finished'] else ' (budget reached: the rest not run)'}")
