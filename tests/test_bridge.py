@@ -161,3 +161,17 @@ def test_flags_and_prestress_are_stored_as_checked():
             bvi.Bridge(spans=text, EI=1e9, m=1e3)
     with pytest.raises(TypeError, match=r"^prestress .*bvi_lib\.Prestress, or None"):
         bvi.Bridge(spans=[18.0], EI=1e9, m=1e3, prestress=5.0)
+
+
+def test_settlement_messages_and_the_model_limit_itself():
+    """Mutation testing (bridge._checked_settlement): the support number's error names it first; the
+    model's limit |s| <= 0.05 x the shorter adjacent span is inclusive (0.5 m beside a 10 m span is
+    legal, with the AASHTO warning); the warning names the span type with its own limit (AASHTO
+    angular distortion 0.004 continuous, 0.008 simple spans)."""
+    with pytest.raises(ValueError, match=r"^settlement support number must be an integer in \[0, 2\], got 3"):
+        bvi.Bridge(spans=[18.0, 18.0], EI=1e9, m=1e3, settlement={3: 0.01})
+    with pytest.warns(UserWarning, match=r"angular distortion 0\.05 exceeds the AASHTO limit 0\.004 for continuous spans"):
+        b = bvi.Bridge(spans=[10.0, 30.0, 30.0], EI=1e9, m=1e3, settlement={1: 0.5})
+    assert b.support_displacement(1) == -0.5
+    with pytest.warns(UserWarning, match=r"angular distortion 0\.01 exceeds the AASHTO limit 0\.008 for simple spans"):
+        bvi.Bridge(spans=[10.0, 30.0, 30.0], EI=1e9, m=1e3, settlement={1: 0.1}, continuous=False)

@@ -121,12 +121,14 @@ def _sine_modes(spans, n_modes, EI, m):
 
 
 @pytest.mark.parametrize("method", ["ritz", "fe"])
-@pytest.mark.parametrize("spans", [[18.0], [18.0, 11.0]])
+@pytest.mark.parametrize("spans", [[18.0], [18.0, 11.0], [6.0, 20.0]])
 def test_generalised_loads_match_the_sine_modes(method, spans):
     """Mutation testing (ModalBasis.uniform_load / end_moment_load / shapes, fast; the statics tests
     that use them are slow): on hinged spans the loads have closed forms -- ``int q W_i dx =
     q sqrt(2/(m L)) 2 L / (i pi)`` for odd i, 0 for even i; ``Mo [W_i'(x_s) - W_i'(x_s + L)] =
-    Mo sqrt(2/(m L)) (i pi / L) (1 - cos i pi)`` on mode i's own span, and nothing from the other span."""
+    Mo sqrt(2/(m L)) (i pi / L) (1 - cos i pi)`` on mode i's own span, and nothing from the other span.
+    On 6 + 20 m the second span starts before its own half length (x0 / L = 0.3): its Ritz functions
+    must be placed relative to x0, or a phantom support appears inside it."""
     b = bvi.Bridge(spans=spans, EI=EI_T21, m=M_T21, continuous=False)
     modes = bvi.modal_analysis(b, 6, method)
     exact = _sine_modes(spans, 6, EI_T21, M_T21)
@@ -154,3 +156,20 @@ def test_repr_states_method_size_and_the_first_five_frequencies():
     modes = bvi.modal_analysis(bvi.Bridge(spans=[20.0], EI=4e9, m=4000.0), 6, "fe")
     f = [(i * np.pi / 20.0) ** 2 * 1000.0 / (2 * np.pi) for i in range(1, 6)]
     assert repr(modes) == f"ModalBasis(method='fe', n_modes=6, f=[{', '.join(f'{v:.3f}' for v in f)}, ...] Hz)"
+
+
+def test_plot_modes_defaults_to_four_modes_and_passes_the_line_style_on():
+    """ModalBasis.plot_modes: the first 4 modes by default (one axes each), and the line keywords
+    reach every drawn line (the basis's shapes, as in tests/test_plotting.py)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    modes = bvi.modal_analysis(bvi.Bridge(spans=[18.0, 18.0], EI=EI_T21, m=M_T21), 6, "fe")
+    axes = modes.plot_modes(label="fe", ls="--", color="C3")
+    assert len(axes) == 4
+    for i, ax in enumerate(axes):
+        (line,) = ax.lines
+        assert (line.get_label(), line.get_linestyle(), line.get_color()) == ("fe", "--", "C3")
+        np.testing.assert_array_equal(line.get_ydata(), modes.shapes(line.get_xdata())[i])
+    plt.close("all")
