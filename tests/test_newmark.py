@@ -291,3 +291,52 @@ def test_convoy_block_solve_equals_the_dense_solve(n_modes, cars):
     assert np.abs(res.q).max() > 0
     np.testing.assert_allclose(res.q, q, rtol=0, atol=1e-9 * np.abs(q).max())
     print(f"max |q - q_dense| / max |q| = {np.abs(res.q - q).max() / np.abs(q).max():.1e}")
+
+
+def test_one_vehicle_blocks_are_the_documented_int_arrays():
+    """Mutation testing (newmark.one_vehicle): run_convoy's ``blocks`` for one vehicle, as its
+    docstring defines them -- every DOF j couples to DOFs 0:n_dof, every axle is attached to DOFs
+    0:n_dof and the vehicle's axles are 0:n_axles -- as int64 arrays (the kernel's index type)."""
+    blocks = newmark.one_vehicle(3, 2)
+    expected = ([0, 0, 0], [3, 3, 3], [0, 0], [3, 3], [0, 0], [2, 2])
+    assert len(blocks) == 6
+    for got, want in zip(blocks, expected):
+        assert got.dtype == np.int64
+        np.testing.assert_array_equal(got, want)
+
+
+def test_integrate_linear_damped_oscillator_converges_to_the_exact_response():
+    """Mutation testing (newmark.integrate_linear): a damped oscillator released from x = 1 at rest,
+    x = e^{-z w t} (cos w_d t + z w / w_d sin w_d t) (closed form): the returned x, v, a start at the
+    given state and their errors fall 4x per halving of dt (second order, average acceleration);
+    integer initial values give the float result."""
+    from bvi_lib.solve.newmark import integrate_linear, newmark_constants
+
+    w, z, T = 4.0, 0.1, 3.0
+    wd = w * np.sqrt(1 - z**2)
+
+    def exact(t):
+        e = np.exp(-z * w * t)
+        x = e * (np.cos(wd * t) + z * w / wd * np.sin(wd * t))
+        v = -e * (w**2 / wd) * np.sin(wd * t)
+        return x, v, -w**2 * x - 2 * z * w * v
+
+    def run(dt, x0=np.ones(1), v0=np.zeros(1), a0=-w**2 * np.ones(1)):
+        n = int(round(T / dt)) + 1
+        k = newmark_constants(dt)
+        keff = w**2 + k[0] + k[1] * 2 * z * w
+        return integrate_linear(lambda r: r / keff, lambda y: y, lambda y: 2 * z * w * y, np.zeros((n, 1)), dt,
+                                x0, v0, a0), dt * np.arange(n)
+
+    errs = []
+    for dt in (0.04, 0.02, 0.01):
+        (x, v, a), t = run(dt)
+        assert (x[0, 0], v[0, 0], a[0, 0]) == (1.0, 0.0, -w**2)
+        errs.append([np.max(np.abs(got[:, 0] - ref)) for got, ref in zip((x, v, a), exact(t))])
+    errs = np.array(errs)
+    np.testing.assert_array_less(errs[-1], 1e-3 * np.array([1.0, w, w**2]))     # x, v, a: < 0.1 % of their peaks
+    ratios = errs[:-1] / errs[1:]
+    assert np.all((ratios > 3.5) & (ratios < 4.5)), ratios
+    (xi, vi, ai), _ = run(0.02, np.array([1]), np.array([0]), np.array([-16]))       # ints: w = 4
+    (xf, vf, af), _ = run(0.02)
+    np.testing.assert_array_equal(np.stack([xi, vi, ai]), np.stack([xf, vf, af]))
