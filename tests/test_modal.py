@@ -173,3 +173,30 @@ def test_plot_modes_defaults_to_four_modes_and_passes_the_line_style_on():
         assert (line.get_label(), line.get_linestyle(), line.get_color()) == ("fe", "--", "C3")
         np.testing.assert_array_equal(line.get_ydata(), modes.shapes(line.get_xdata())[i])
     plt.close("all")
+
+
+@pytest.mark.parametrize("spans", [[18.0, 18.0], [11.0, 18.0, 30.0], [30.0, 6.0, 12.0]])
+def test_ritz_modes_follow_the_sign_convention(spans):
+    """The module's convention for both methods (test_mode_sign_convention checks fe): the first
+    sample of each mode reaching half its peak magnitude, from the left, is upward -- here on a
+    fine grid of the whole bridge, independent of the grid the basis decides on."""
+    b = bvi.Bridge(spans=spans, EI=EI_T21, m=M_T21, prestress=bvi.Prestress(P=1e6))
+    modes = bvi.modal_analysis(b, 10, "ritz")
+    W = modes.shapes(np.linspace(0, b.length, 4001))
+    first = np.argmax(np.abs(W) >= 0.5 * np.abs(W).max(axis=1, keepdims=True), axis=1)
+    assert np.all(W[np.arange(10), first] > 0)
+
+
+def test_singular_ritz_mass_matrix_is_reported_by_name(monkeypatch):
+    """When the generalised eigensolver finds the Ritz mass matrix singular (LinAlgError; too many
+    admissible functions), modal_analysis says so with n_functions and the remedy."""
+    from bvi_lib.model import modal
+
+    def singular(*args, **kwargs):
+        raise np.linalg.LinAlgError("the leading minor of order 20 is not positive")
+
+    monkeypatch.setattr(modal.sla, "eigh", singular)
+    b = bvi.Bridge(spans=[18.0], EI=EI_T21, m=M_T21)
+    with pytest.raises(ValueError, match=r"^Ritz mass matrix is numerically singular with n_functions = 20; "
+                                         r"use fewer functions$"):
+        bvi.modal_analysis(b, 4, "ritz", n_functions=20)

@@ -27,6 +27,7 @@ functions (its trampolines would not compile).  CPU heavy: keep the budget small
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import re
 import shutil
@@ -143,12 +144,6 @@ def workspace(dest: Path, module: str, tests: list) -> Path:
     return dest
 
 
-def _mutmut(*args, cwd: Path, timeout: float = 600.0) -> str:
-    proc = subprocess.run([sys.executable, "-m", "mutmut", *args], cwd=cwd, capture_output=True, text=True,
-                          timeout=timeout, env=_env(cwd))
-    return proc.stdout + proc.stderr
-
-
 def _env(cwd: Path, module: str = "") -> dict:
     env = dict(os.environ, BVI_QUIET="1", BVI_DASK_SCHEDULER="serial", PYTHONPATH=str(cwd), **ENV.get(module, {}))
     env.pop("CI", None)
@@ -202,16 +197,37 @@ def _run_in(work: Path, module: str, budget: float, out: Path) -> dict:
                 proc.wait(timeout=30)
         log.close()
     seconds = time.monotonic() - t0
-    listing = _mutmut("results", "--all", "true", cwd=work)
+    return dict(summarise(work, module, out), finished=finished, seconds=seconds)
+
+
+#: Mutant script: the diffs of the named mutants of one source file, in one process (``mutmut show``
+#: per mutant costs seconds each under load).
+_DIFFS = ("import sys; from pathlib import Path; from mutmut.mutation.diff_apply import get_diff_for_mutant\n"
+          "for n in sys.argv[2:]: print('# ' + n); print(get_diff_for_mutant(n, path=Path(sys.argv[1]))); print()")
+
+
+def summarise(work: Path, module: str, out: Path) -> dict:
+    """Counts and survivors of the mutmut copy `work`, read from its ``mutants/*.meta`` files (so that a
+    run stopped at any point is read as far as it got); the survivors' diffs go to
+    ``<out>/<module>.survivors.txt`` (written before anything slow is asked of mutmut)."""
+    from mutmut.stats import status_by_exit_code
+
+    source = f"bvi_lib/{PATH[module]}.py"
+    meta = json.loads((work / "mutants" / f"{source}.meta").read_text(encoding="utf-8"))
     status = {}
-    for line in listing.splitlines():
-        m = re.match(r"\s*(\S+__mutmut_\d+): (.+)$", line)
-        if m:
-            status.setdefault(m.group(2).strip(), []).append(m.group(1))
+    for name, code in sorted(meta["exit_code_by_key"].items()):
+        status.setdefault(status_by_exit_code[code], []).append(name)
     survivors = status.get("survived", [])
-    diffs = [f"# {name}\n{_mutmut('show', name, cwd=work)}" for name in survivors]
-    (out / f"{module}.survivors.txt").write_text("\n".join(diffs), encoding="utf-8")
-    return {"module": module, "finished": finished, "seconds": seconds, "status": status, "diffs": diffs}
+    (out / f"{module}.survivors.txt").write_text("\n".join(survivors) + "\n", encoding="utf-8")
+    proc = subprocess.run([sys.executable, "-c", _DIFFS, source, *survivors], cwd=work, capture_output=True,
+                          text=True, timeout=600, env=_env(work, module))
+    diffs = proc.stdout if proc.returncode == 0 else proc.stdout + proc.stderr
+    (out / f"{module}.survivors.txt").write_text(diffs, encoding="utf-8")
+    return {"module": module, "status": status, "diffs": [diffs] if survivors else []}
+
+
+#: The columns of ``--summary``'s table row (after the module and its number of mutants).
+TABLE = ("killed", "survived", "timeout", "no tests", "not checked")
 
 
 def _stop_on_sigterm(signum, frame):
@@ -229,6 +245,8 @@ def main(argv=None) -> int:
     ap.add_argument("--out", default=None, help="folder for the logs and survivors (default: a temporary one)")
     ap.add_argument("--work", default=None, help="keep each module's mutmut copy in WORK/<module> (outside the "
                     "repository) and resume an existing one")
+    ap.add_argument("--summary", action="store_true", help="with --work: only read the kept copies (counts and "
+                    "survivors as far as their runs got), run nothing")
     ap.add_argument("--list", action="store_true", help="list the modules and their default tests")
     args = ap.parse_args(argv)
     if args.list or not args.modules:
@@ -248,11 +266,18 @@ def main(argv=None) -> int:
     keep = Path(args.work).resolve() if args.work else None
     if keep is not None and (keep == ROOT or ROOT in keep.parents):
         ap.error(f"--work must lie outside the repository {ROOT}")
+    if args.summary and keep is None:
+        ap.error("--summary reads the copies kept by --work: give --work")
     for mod in args.modules:
-        r = run_module(mod, args.tests or CORE[mod], args.budget, out, keep)
-        counts = ", ".join(f"{len(v)} {k}" for k, v in sorted(r["status"].items()))
-        print(f"{mod}: {counts or 'no mutants run'} in {r['seconds']:.0f} s"
-              f"{'' if r['finished'] else ' (budget reached: the rest not run)'}")
+        if args.summary:
+            r = summarise(keep / mod, mod, out)
+            print(f"| {mod} | {sum(len(v) for v in r['status'].values())} | "
+                  + " | ".join(str(len(r["status"].get(k, []))) for k in TABLE) + " |")
+        else:
+            r = run_module(mod, args.tests or CORE[mod], args.budget, out, keep)
+            counts = ", ".join(f"{len(v)} {k}" for k, v in sorted(r["status"].items()))
+            print(f"{mod}: {counts or 'no mutants run'} in {r['seconds']:.0f} s"
+                  f"{'' if r['finished'] else ' (budget reached: the rest not run)'}")
         for d in r["diffs"]:
             print(d)
     print(f"logs and survivors: {out}")
