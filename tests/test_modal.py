@@ -175,13 +175,15 @@ def test_plot_modes_defaults_to_four_modes_and_passes_the_line_style_on():
     plt.close("all")
 
 
+@pytest.mark.parametrize("method", ["ritz", "fe"])
 @pytest.mark.parametrize("spans", [[18.0, 18.0], [11.0, 18.0, 30.0], [30.0, 6.0, 12.0]])
-def test_ritz_modes_follow_the_sign_convention(spans):
-    """The module's convention for both methods (test_mode_sign_convention checks fe): the first
-    sample of each mode reaching half its peak magnitude, from the left, is upward -- here on a
-    fine grid of the whole bridge, independent of the grid the basis decides on."""
+def test_modes_follow_the_sign_convention_on_uneven_spans(spans, method):
+    """The module's convention for both methods (test_mode_sign_convention checks fe on two equal
+    spans): the first sample of each mode reaching half its peak magnitude, from the left, is
+    upward -- here on a fine grid of the whole bridge, independent of the samples the basis decides
+    on (deciding on the slopes W' instead gives the same sign on equal spans, not on these)."""
     b = bvi.Bridge(spans=spans, EI=EI_T21, m=M_T21, prestress=bvi.Prestress(P=1e6))
-    modes = bvi.modal_analysis(b, 10, "ritz")
+    modes = bvi.modal_analysis(b, 10, method)
     W = modes.shapes(np.linspace(0, b.length, 4001))
     first = np.argmax(np.abs(W) >= 0.5 * np.abs(W).max(axis=1, keepdims=True), axis=1)
     assert np.all(W[np.arange(10), first] > 0)
@@ -200,3 +202,18 @@ def test_singular_ritz_mass_matrix_is_reported_by_name(monkeypatch):
     with pytest.raises(ValueError, match=r"^Ritz mass matrix is numerically singular with n_functions = 20; "
                                          r"use fewer functions$"):
         bvi.modal_analysis(b, 4, "ritz", n_functions=20)
+
+
+def test_fe_basis_size_limits_the_modes_and_sets_the_mesh():
+    """A coarse FE basis (3 elements on one 18 m span: 8 DOFs, 2 fixed, 6 free) gives 4 modes and says
+    so for a 5th; its frequencies lie above the closed form f_i = (i pi / L)^2 sqrt(EI/m) / 2 pi (the
+    FE method converges from above) -- by 0.08 % and 1.2 % -- while the default mesh is within 1e-6."""
+    b = bvi.Bridge(spans=[18.0], EI=EI_T21, m=M_T21)
+    exact = (np.arange(1, 3) * np.pi / 18.0) ** 2 * np.sqrt(EI_T21 / M_T21) / (2 * np.pi)
+    coarse = bvi.modal_analysis(b, 4, "fe", n_elements=3)
+    assert coarse.n_modes == 4 and coarse.n_elements == 3
+    err = coarse.frequencies_hz[:2] / exact - 1
+    assert np.all(err > 5e-4) and np.all(err < 2e-2), err
+    np.testing.assert_allclose(bvi.modal_analysis(b, 2, "fe").frequencies_hz, exact, rtol=1e-6)
+    with pytest.raises(ValueError, match=r"^n_modes = 5 exceeds the 4 modes this basis can give; raise n_elements$"):
+        bvi.modal_analysis(b, 5, "fe", n_elements=3)
