@@ -175,3 +175,18 @@ def test_settlement_messages_and_the_model_limit_itself():
     assert b.support_displacement(1) == -0.5
     with pytest.warns(UserWarning, match=r"angular distortion 0\.01 exceeds the AASHTO limit 0\.008 for simple spans"):
         bvi.Bridge(spans=[10.0, 30.0, 30.0], EI=1e9, m=1e3, settlement={1: 0.1}, continuous=False)
+
+
+def test_type_errors_name_the_field_and_the_buckling_check_has_no_threshold():
+    """Mutation testing (Bridge.__post_init__): wrong types are refused naming the field and what it
+    takes; the buckling check applies to any positive P -- a 10 m span with EI = 1 N m^2 buckles at
+    P_cr = pi^2 EI / L^2 = 0.099 N (Euler), so P = 0.5 N is refused."""
+    with pytest.raises(TypeError, match=r"^prestress must be a Prestress \(bvi_lib\.Prestress, or None\), got str"):
+        bvi.Bridge(spans=[10.0], EI=1e9, m=1e3, prestress="x")
+    with pytest.raises(TypeError, match=r"^gravity must be True or False, got str"):
+        bvi.Bridge(spans=[10.0], EI=1e9, m=1e3, gravity="yes")
+    with pytest.raises(TypeError, match=r"^continuous must be True or False, got int"):
+        bvi.Bridge(spans=[10.0], EI=1e9, m=1e3, continuous=1)
+    assert bvi.Bridge(spans=[10.0], EI=1.0, m=1e3).buckling_load == pytest.approx(np.pi**2 / 100.0, rel=1e-6)
+    with pytest.raises(ValueError, match=r"prestress P = 0\.5 N is at or beyond the buckling load P_cr = 0\.098696 N"):
+        bvi.Bridge(spans=[10.0], EI=1.0, m=1e3, prestress=bvi.Prestress(P=0.5))
