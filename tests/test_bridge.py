@@ -190,3 +190,13 @@ def test_type_errors_name_the_field_and_the_buckling_check_has_no_threshold():
     assert bvi.Bridge(spans=[10.0], EI=1.0, m=1e3).buckling_load == pytest.approx(np.pi**2 / 100.0, rel=1e-6)
     with pytest.raises(ValueError, match=r"prestress P = 0\.5 N is at or beyond the buckling load P_cr = 0\.098696 N"):
         bvi.Bridge(spans=[10.0], EI=1.0, m=1e3, prestress=bvi.Prestress(P=0.5))
+
+
+def test_prestress_type_errors_name_the_field_with_its_unit():
+    """Mutation testing (Prestress.__post_init__): each field's error starts with its name and unit."""
+    with pytest.raises(TypeError, match=r"^P \[N\] \(compression positive\) must be a real number, got str"):
+        bvi.Prestress(P="a")
+    with pytest.raises(TypeError, match=r"^Mo \[N m\] must be a real number, got str"):
+        bvi.Prestress(P=1.0, Mo="x")
+    with pytest.raises(TypeError, match=r"^e \[m\] must be a real number, got str"):
+        bvi.Prestress(P=1.0, e="y")

@@ -217,3 +217,13 @@ def test_fe_basis_size_limits_the_modes_and_sets_the_mesh():
     np.testing.assert_allclose(bvi.modal_analysis(b, 2, "fe").frequencies_hz, exact, rtol=1e-6)
     with pytest.raises(ValueError, match=r"^n_modes = 5 exceeds the 4 modes this basis can give; raise n_elements$"):
         bvi.modal_analysis(b, 5, "fe", n_elements=3)
+
+
+def test_ritz_basis_size_bounds():
+    """n_functions is 1..400: one Zhou function (a sine on a single span) gives the exact first mode,
+    f_1 = (pi / L)^2 sqrt(EI/m) / 2 pi; 401 is refused by name with the range."""
+    b = bvi.Bridge(spans=[18.0], EI=EI_T21, m=M_T21)
+    f1 = (np.pi / 18.0) ** 2 * np.sqrt(EI_T21 / M_T21) / (2 * np.pi)
+    np.testing.assert_allclose(bvi.modal_analysis(b, 1, "ritz", n_functions=1).frequencies_hz, [f1], rtol=1e-9)
+    with pytest.raises(ValueError, match=r"^n_functions must be an integer in \[1, 400\], got 401$"):
+        bvi.modal_analysis(b, 4, "ritz", n_functions=401)
