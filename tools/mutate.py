@@ -8,6 +8,8 @@ cannot alter any result, argued in the closing note of the issue).
     python3 tools/mutate.py bridge road --budget 300          # 5 min of mutants per module
     python3 tools/mutate.py statics --tests tests/test_statics.py tests/test_modal.py
     python3 tools/mutate.py --list                             # the modules and their default tests
+    python3 tools/mutate.py modal --budget 1800 --work /tmp/mm # keep the copy; run again to resume
+    python3 tools/mutate.py modal bridge --work /tmp/mm --summary   # table rows + survivors, no run
 
 What it does
 ------------
@@ -18,8 +20,13 @@ What it does
 - runs ``mutmut run`` with one child process (the machine is shared) for at most ``--budget``
   seconds per module, then stops it by its own process group and reads ``mutmut results``:
   mutants not run within the budget are reported as such, never as killed;
-- prints each survivor with its diff (``mutmut show``) and writes them to
-  ``<out>/<module>.survivors.txt`` (default ``--out``: a temporary folder, printed).
+- prints each survivor with its diff and writes them to ``<out>/<module>.survivors.txt``
+  (default ``--out``: a temporary folder, printed); the results are read from mutmut's
+  ``mutants/*.meta`` files, so a stopped run is read as far as it got;
+- empties the in-process memos before every test of the copy (``FRESH_MEMOS``) and skips, through
+  ``MUTANT_UNDER_TEST``, the stacklevel checks mutmut's trampolines break (tests/test_bridge.py).
+
+The counts and the verdict on every survivor: tools/mutation-report.md.
 
 Functions compiled by numba (``@njit``) are not mutated: mutmut 3 skips decorated
 functions (its trampolines would not compile).  CPU heavy: keep the budget small.
