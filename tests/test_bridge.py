@@ -1,9 +1,17 @@
 """Bridge and Prestress: geometry, derived quantities, input validation."""
+import os
+
 import numpy as np
 import pytest
 
 import bvi_lib as bvi
 from conftest import EI_T21, M_T21
+
+#: True under mutation testing (tools/mutate.py): mutmut 3 sets MUTANT_UNDER_TEST in every process
+#: it runs tests in (to "" for the clean run).  Its trampoline wraps each mutated function in one
+#: more frame, so a warning's ``stacklevel`` points inside mutmut, not at the caller: the checks
+#: that a warning names the caller's line are not made there (everything else is).
+UNDER_MUTMUT = "MUTANT_UNDER_TEST" in os.environ
 
 
 def test_prestress_from_eccentricity():
@@ -100,7 +108,7 @@ def test_high_damping_warns_above_20_percent_at_the_callers_line():
         bvi.Bridge(spans=[18.0], EI=1e9, m=1e3, zeta=0.2)                 # the threshold itself: no warning
     with pytest.warns(UserWarning, match="zeta = 0.25 is far above") as rec:
         bvi.Bridge(spans=[18.0], EI=1e9, m=1e3, zeta=0.25)
-    assert rec[0].filename == __file__                                  # stacklevel points at the caller
+    assert UNDER_MUTMUT or rec[0].filename == __file__                  # stacklevel points at the caller
 
 
 def test_settlement_limits_use_the_spans_beside_the_support():
@@ -116,7 +124,7 @@ def test_settlement_limits_use_the_spans_beside_the_support():
         bvi.Bridge(spans=[18.0, 18.0], EI=1e9, m=1e3, settlement={3: 0.01})
     with pytest.warns(UserWarning, match=r"support 1: angular distortion 0.02 exceeds the AASHTO limit 0.004") as rec:
         bvi.Bridge(spans=[10.0, 30.0, 30.0], EI=1e9, m=1e3, settlement={1: 0.2})
-    assert rec[0].filename == __file__
+    assert UNDER_MUTMUT or rec[0].filename == __file__                  # (not under mutmut: see UNDER_MUTMUT)
     with warnings.catch_warnings():
         warnings.simplefilter("error")                                   # exactly at the limit: legal, silent
         bvi.Bridge(spans=[10.0, 30.0, 30.0], EI=1e9, m=1e3, settlement={3: 0.12})
@@ -133,7 +141,7 @@ def test_near_buckling_warning_states_the_fraction_and_the_amplification():
     P_cr = np.pi**2 * EI / L**2
     with pytest.warns(UserWarning, match=r"is 95 % of the buckling load .* amplified 20x") as rec:
         bvi.Bridge(spans=[L], EI=EI, m=1e3, prestress=bvi.Prestress(P=0.95 * P_cr))
-    assert rec[0].filename == __file__
+    assert UNDER_MUTMUT or rec[0].filename == __file__                  # (not under mutmut: see UNDER_MUTMUT)
     import warnings
 
     with warnings.catch_warnings():
@@ -153,3 +161,42 @@ def test_flags_and_prestress_are_stored_as_checked():
             bvi.Bridge(spans=text, EI=1e9, m=1e3)
     with pytest.raises(TypeError, match=r"^prestress .*bvi_lib\.Prestress, or None"):
         bvi.Bridge(spans=[18.0], EI=1e9, m=1e3, prestress=5.0)
+
+
+def test_settlement_messages_and_the_model_limit_itself():
+    """Mutation testing (bridge._checked_settlement): the support number's error names it first; the
+    model's limit |s| <= 0.05 x the shorter adjacent span is inclusive (0.5 m beside a 10 m span is
+    legal, with the AASHTO warning); the warning names the span type with its own limit (AASHTO
+    angular distortion 0.004 continuous, 0.008 simple spans)."""
+    with pytest.raises(ValueError, match=r"^settlement support number must be an integer in \[0, 2\], got 3"):
+        bvi.Bridge(spans=[18.0, 18.0], EI=1e9, m=1e3, settlement={3: 0.01})
+    with pytest.warns(UserWarning, match=r"angular distortion 0\.05 exceeds the AASHTO limit 0\.004 for continuous spans"):
+        b = bvi.Bridge(spans=[10.0, 30.0, 30.0], EI=1e9, m=1e3, settlement={1: 0.5})
+    assert b.support_displacement(1) == -0.5
+    with pytest.warns(UserWarning, match=r"angular distortion 0\.01 exceeds the AASHTO limit 0\.008 for simple spans"):
+        bvi.Bridge(spans=[10.0, 30.0, 30.0], EI=1e9, m=1e3, settlement={1: 0.1}, continuous=False)
+
+
+def test_type_errors_name_the_field_and_the_buckling_check_has_no_threshold():
+    """Mutation testing (Bridge.__post_init__): wrong types are refused naming the field and what it
+    takes; the buckling check applies to any positive P -- a 10 m span with EI = 1 N m^2 buckles at
+    P_cr = pi^2 EI / L^2 = 0.099 N (Euler), so P = 0.5 N is refused."""
+    with pytest.raises(TypeError, match=r"^prestress must be a Prestress \(bvi_lib\.Prestress, or None\), got str"):
+        bvi.Bridge(spans=[10.0], EI=1e9, m=1e3, prestress="x")
+    with pytest.raises(TypeError, match=r"^gravity must be True or False, got str"):
+        bvi.Bridge(spans=[10.0], EI=1e9, m=1e3, gravity="yes")
+    with pytest.raises(TypeError, match=r"^continuous must be True or False, got int"):
+        bvi.Bridge(spans=[10.0], EI=1e9, m=1e3, continuous=1)
+    assert bvi.Bridge(spans=[10.0], EI=1.0, m=1e3).buckling_load == pytest.approx(np.pi**2 / 100.0, rel=1e-6)
+    with pytest.raises(ValueError, match=r"prestress P = 0\.5 N is at or beyond the buckling load P_cr = 0\.098696 N"):
+        bvi.Bridge(spans=[10.0], EI=1.0, m=1e3, prestress=bvi.Prestress(P=0.5))
+
+
+def test_prestress_type_errors_name_the_field_with_its_unit():
+    """Mutation testing (Prestress.__post_init__): each field's error starts with its name and unit."""
+    with pytest.raises(TypeError, match=r"^P \[N\] \(compression positive\) must be a real number, got str"):
+        bvi.Prestress(P="a")
+    with pytest.raises(TypeError, match=r"^Mo \[N m\] must be a real number, got str"):
+        bvi.Prestress(P=1.0, Mo="x")
+    with pytest.raises(TypeError, match=r"^e \[m\] must be a real number, got str"):
+        bvi.Prestress(P=1.0, e="y")

@@ -109,3 +109,121 @@ def test_modal_analysis_memo_is_keyed_on_every_parameter():
     assert bvi.modal_analysis(make(), 4, "fe", n_elements=20) is not a
     modal.clear_memory()
     assert bvi.modal_analysis(make(), 4, "fe") is not a
+
+
+def _sine_modes(spans, n_modes, EI, m):
+    """Closed form of hinged (simply supported) spans: mode i of span s is
+    ``W = sqrt(2 / (m L_s)) sin(i pi (x - x_s) / L_s)`` (mass-normalised, first lobe upward) with
+    ``omega = (i pi / L_s)^2 sqrt(EI / m)``; all spans' modes in ascending frequency."""
+    x0 = np.concatenate([[0.0], np.cumsum(spans)])
+    modes = sorted(((i * np.pi / L) ** 2 * np.sqrt(EI / m), s, i) for s, L in enumerate(spans) for i in range(1, 9))
+    return [(w, x0[s], spans[s], i) for w, s, i in modes[:n_modes]]
+
+
+@pytest.mark.parametrize("method", ["ritz", "fe"])
+@pytest.mark.parametrize("spans", [[18.0], [18.0, 11.0], [6.0, 20.0]])
+def test_generalised_loads_match_the_sine_modes(method, spans):
+    """Mutation testing (ModalBasis.uniform_load / end_moment_load / shapes, fast; the statics tests
+    that use them are slow): on hinged spans the loads have closed forms -- ``int q W_i dx =
+    q sqrt(2/(m L)) 2 L / (i pi)`` for odd i, 0 for even i; ``Mo [W_i'(x_s) - W_i'(x_s + L)] =
+    Mo sqrt(2/(m L)) (i pi / L) (1 - cos i pi)`` on mode i's own span, and nothing from the other span.
+    On 6 + 20 m the second span starts before its own half length (x0 / L = 0.3): its Ritz functions
+    must be placed relative to x0, or a phantom support appears inside it."""
+    b = bvi.Bridge(spans=spans, EI=EI_T21, m=M_T21, continuous=False)
+    modes = bvi.modal_analysis(b, 6, method)
+    exact = _sine_modes(spans, 6, EI_T21, M_T21)
+    np.testing.assert_allclose(modes.omega, [e[0] for e in exact], rtol=1e-6)
+    q, Mo = -9.81 * M_T21, 2.5e6
+    amp = np.array([np.sqrt(2 / (M_T21 * L)) for _, _, L, _ in exact])
+    odd = np.array([1.0 - np.cos(i * np.pi) for *_, i in exact])                       # 2 or 0
+    np.testing.assert_allclose(modes.uniform_load(q), q * amp * odd * [L / (i * np.pi) for *_, L, i in exact],
+                               rtol=1e-6, atol=1e-9 * abs(q) * amp.max() * max(spans))
+    np.testing.assert_allclose(modes.end_moment_load(Mo), Mo * amp * odd * [i * np.pi / L for *_, L, i in exact],
+                               rtol=1e-5, atol=1e-7 * abs(Mo) * amp.max())
+    x = np.array([e[1] + 0.3 * e[2] for e in exact])                                   # inside each mode's span
+    W = modes.shapes(x)
+    for j, (_, xs, L, i) in enumerate(exact):
+        other = np.array([(e[1] != xs) for e in exact])                                # points on the other span
+        np.testing.assert_allclose(W[j, ~other], np.sqrt(2 / (M_T21 * L)) * np.sin(i * np.pi * (x[~other] - xs) / L),
+                                   rtol=1e-6, atol=1e-9)
+        np.testing.assert_array_equal(W[j, other], 0.0)
+    np.testing.assert_allclose(modes.point_load(x[:2], [3.0, -2.0]), W[:, :2] @ [3.0, -2.0], rtol=1e-14)
+
+
+def test_repr_states_method_size_and_the_first_five_frequencies():
+    """repr: method, number of modes and the first five frequencies to 1 mHz; here the closed form
+    of one simply supported 20 m span with sqrt(EI/m) = 1000 m^2/s: f_i = (i pi / 20)^2 1000 / (2 pi)."""
+    modes = bvi.modal_analysis(bvi.Bridge(spans=[20.0], EI=4e9, m=4000.0), 6, "fe")
+    f = [(i * np.pi / 20.0) ** 2 * 1000.0 / (2 * np.pi) for i in range(1, 6)]
+    assert repr(modes) == f"ModalBasis(method='fe', n_modes=6, f=[{', '.join(f'{v:.3f}' for v in f)}, ...] Hz)"
+
+
+def test_plot_modes_defaults_to_four_modes_and_passes_the_line_style_on():
+    """ModalBasis.plot_modes: the first 4 modes by default (one axes each), and the line keywords
+    reach every drawn line (the basis's shapes, as in tests/test_plotting.py)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    modes = bvi.modal_analysis(bvi.Bridge(spans=[18.0, 18.0], EI=EI_T21, m=M_T21), 6, "fe")
+    axes = modes.plot_modes(label="fe", ls="--", color="C3")
+    assert len(axes) == 4
+    for i, ax in enumerate(axes):
+        (line,) = ax.lines
+        assert (line.get_label(), line.get_linestyle(), line.get_color()) == ("fe", "--", "C3")
+        np.testing.assert_array_equal(line.get_ydata(), modes.shapes(line.get_xdata())[i])
+    plt.close("all")
+
+
+@pytest.mark.parametrize("method", ["ritz", "fe"])
+@pytest.mark.parametrize("spans", [[18.0, 18.0], [11.0, 18.0, 30.0], [30.0, 6.0, 12.0]])
+def test_modes_follow_the_sign_convention_on_uneven_spans(spans, method):
+    """The module's convention for both methods (test_mode_sign_convention checks fe on two equal
+    spans): the first sample of each mode reaching half its peak magnitude, from the left, is
+    upward -- here on a fine grid of the whole bridge, independent of the samples the basis decides
+    on (deciding on the slopes W' instead gives the same sign on equal spans, not on these)."""
+    b = bvi.Bridge(spans=spans, EI=EI_T21, m=M_T21, prestress=bvi.Prestress(P=1e6))
+    modes = bvi.modal_analysis(b, 10, method)
+    W = modes.shapes(np.linspace(0, b.length, 4001))
+    first = np.argmax(np.abs(W) >= 0.5 * np.abs(W).max(axis=1, keepdims=True), axis=1)
+    assert np.all(W[np.arange(10), first] > 0)
+
+
+def test_singular_ritz_mass_matrix_is_reported_by_name(monkeypatch):
+    """When the generalised eigensolver finds the Ritz mass matrix singular (LinAlgError; too many
+    admissible functions), modal_analysis says so with n_functions and the remedy."""
+    from bvi_lib.model import modal
+
+    def singular(*args, **kwargs):
+        raise np.linalg.LinAlgError("the leading minor of order 20 is not positive")
+
+    monkeypatch.setattr(modal.sla, "eigh", singular)
+    b = bvi.Bridge(spans=[18.0], EI=EI_T21, m=M_T21)
+    with pytest.raises(ValueError, match=r"^Ritz mass matrix is numerically singular with n_functions = 20; "
+                                         r"use fewer functions$"):
+        bvi.modal_analysis(b, 4, "ritz", n_functions=20)
+
+
+def test_fe_basis_size_limits_the_modes_and_sets_the_mesh():
+    """A coarse FE basis (3 elements on one 18 m span: 8 DOFs, 2 fixed, 6 free) gives 4 modes and says
+    so for a 5th; its frequencies lie above the closed form f_i = (i pi / L)^2 sqrt(EI/m) / 2 pi (the
+    FE method converges from above) -- by 0.08 % and 1.2 % -- while the default mesh is within 1e-6."""
+    b = bvi.Bridge(spans=[18.0], EI=EI_T21, m=M_T21)
+    exact = (np.arange(1, 3) * np.pi / 18.0) ** 2 * np.sqrt(EI_T21 / M_T21) / (2 * np.pi)
+    coarse = bvi.modal_analysis(b, 4, "fe", n_elements=3)
+    assert coarse.n_modes == 4 and coarse.n_elements == 3
+    err = coarse.frequencies_hz[:2] / exact - 1
+    assert np.all(err > 5e-4) and np.all(err < 2e-2), err
+    np.testing.assert_allclose(bvi.modal_analysis(b, 2, "fe").frequencies_hz, exact, rtol=1e-6)
+    with pytest.raises(ValueError, match=r"^n_modes = 5 exceeds the 4 modes this basis can give; raise n_elements$"):
+        bvi.modal_analysis(b, 5, "fe", n_elements=3)
+
+
+def test_ritz_basis_size_bounds():
+    """n_functions is 1..400: one Zhou function (a sine on a single span) gives the exact first mode,
+    f_1 = (pi / L)^2 sqrt(EI/m) / 2 pi; 401 is refused by name with the range."""
+    b = bvi.Bridge(spans=[18.0], EI=EI_T21, m=M_T21)
+    f1 = (np.pi / 18.0) ** 2 * np.sqrt(EI_T21 / M_T21) / (2 * np.pi)
+    np.testing.assert_allclose(bvi.modal_analysis(b, 1, "ritz", n_functions=1).frequencies_hz, [f1], rtol=1e-9)
+    with pytest.raises(ValueError, match=r"^n_functions must be an integer in \[1, 400\], got 401$"):
+        bvi.modal_analysis(b, 4, "ritz", n_functions=401)

@@ -8,6 +8,8 @@ cannot alter any result, argued in the closing note of the issue).
     python3 tools/mutate.py bridge road --budget 300          # 5 min of mutants per module
     python3 tools/mutate.py statics --tests tests/test_statics.py tests/test_modal.py
     python3 tools/mutate.py --list                             # the modules and their default tests
+    python3 tools/mutate.py modal --budget 1800 --work /tmp/mm # keep the copy; run again to resume
+    python3 tools/mutate.py modal bridge --work /tmp/mm --summary   # table rows + survivors, no run
 
 What it does
 ------------
@@ -18,8 +20,13 @@ What it does
 - runs ``mutmut run`` with one child process (the machine is shared) for at most ``--budget``
   seconds per module, then stops it by its own process group and reads ``mutmut results``:
   mutants not run within the budget are reported as such, never as killed;
-- prints each survivor with its diff (``mutmut show``) and writes them to
-  ``<out>/<module>.survivors.txt`` (default ``--out``: a temporary folder, printed).
+- prints each survivor with its diff and writes them to ``<out>/<module>.survivors.txt``
+  (default ``--out``: a temporary folder, printed); the results are read from mutmut's
+  ``mutants/*.meta`` files, so a stopped run is read as far as it got;
+- empties the in-process memos before every test of the copy (``FRESH_MEMOS``) and skips, through
+  ``MUTANT_UNDER_TEST``, the stacklevel checks mutmut's trampolines break (tests/test_bridge.py).
+
+The counts and the verdict on every survivor: tools/mutation-report.md.
 
 Functions compiled by numba (``@njit``) are not mutated: mutmut 3 skips decorated
 functions (its trampolines would not compile).  CPU heavy: keep the budget small.
@@ -27,6 +34,7 @@ functions (its trampolines would not compile).  CPU heavy: keep the budget small
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import re
 import shutil
@@ -39,11 +47,14 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 
-#: The physics core and the unit tests that exercise each module.
+#: The physics core and the unit tests that exercise each module: every test file (or test) that
+#: calls the module's functions, so that mutmut's stats run maps each function to a test ("no
+#: tests" would otherwise be a false survivor); the quick tier only (``-m "not slow"``, below).
 CORE = {
-    "bridge": ["tests/test_bridge.py", "tests/test_bad_input.py"],
+    "bridge": ["tests/test_bridge.py", "tests/test_bad_input.py", "tests/test_fe.py", "tests/test_modal.py"],
     "statics": ["tests/test_statics.py"],
-    "modal": ["tests/test_modal.py"],
+    "modal": ["tests/test_modal.py", "tests/test_statics.py", "tests/test_bad_input.py",
+              "tests/test_plotting.py::test_plot_modes_draws_the_shapes_and_overlays"],
     "fe": ["tests/test_fe.py"],
     "admissible": ["tests/test_admissible.py"],
     "newmark": ["tests/test_newmark.py"],
@@ -52,6 +63,31 @@ CORE = {
     "metrics": ["tests/test_metrics.py"],
     "identify": ["tests/test_identify.py"],
 }
+
+#: Extra environment per module (none now).  newmark runs compiled: mutmut forks every mutant's test
+#: run from the process that ran the stats run, so the numba kernels compiled there (about 3 min
+#: once, under load) are inherited, not recompiled; with NUMBA_DISABLE_JIT=1 test_newmark.py still
+#: passes (23 tests) but takes 329 s interpreted, about that for every mutant of run_coupled.
+ENV: dict = {}
+
+#: Appended to the copy's tests/conftest.py (never the repository's): the in-process memos are
+#: emptied before every test.  mutmut forks each mutant's test run from the process that ran the
+#: stats run, so a memo filled there would hand the mutant the unmutated result (a false survivor),
+#: and in the stats run only the first test to compute a basis would be mapped to the functions
+#: that compute it.
+FRESH_MEMOS = '''
+
+@pytest.fixture(autouse=True)
+def _mutmut_fresh_memos():
+    """tools/mutate.py: every test computes its modal bases, buckling loads and likelihood tables."""
+    from bvi_lib.analysis import identify
+    from bvi_lib.model import fe, modal
+
+    modal.clear_memory()
+    identify.clear_memory()
+    fe._BUCKLING.clear()                     # no clear function; this copy only
+    yield
+'''
 
 #: Each module's file below bvi_lib/, without .py (issue 23, tools/restructure.py).
 PATH = {
@@ -98,6 +134,8 @@ def workspace(dest: Path, module: str, tests: list) -> Path:
     for d in ("bvi_lib", "tests", "data"):
         shutil.copytree(ROOT / d, dest / d, ignore=shutil.ignore_patterns("__pycache__"))
     shutil.copy2(ROOT / "conftest.py", dest / "conftest.py")
+    with open(dest / "tests" / "conftest.py", "a", encoding="utf-8") as fh:
+        fh.write(FRESH_MEMOS)
     text = (ROOT / "pyproject.toml").read_text(encoding="utf-8")
     text = text.replace('testpaths = ["tests", "notebooks"]', 'testpaths = ["tests"]')
     text = text.replace("--nbval-lax --nbval-current-env ", "")
@@ -107,57 +145,96 @@ def workspace(dest: Path, module: str, tests: list) -> Path:
              f'only_mutate = ["bvi_lib/{PATH[module]}.py"]\n'
              'also_copy = ["data/", "conftest.py"]\n'
              f"pytest_add_cli_args_test_selection = [{quoted}]\n"
-             'pytest_add_cli_args = ["-x", "-q", "-p", "no:randomly"]\n'
+             'pytest_add_cli_args = ["-x", "-q", "-p", "no:randomly", "-m", "not slow"]\n'
              "use_git_change_detection = false\n")
     (dest / "pyproject.toml").write_text(text, encoding="utf-8")
     return dest
 
 
-def _mutmut(*args, cwd: Path, timeout: float = 600.0) -> str:
-    proc = subprocess.run([sys.executable, "-m", "mutmut", *args], cwd=cwd, capture_output=True, text=True,
-                          timeout=timeout, env=_env(cwd))
-    return proc.stdout + proc.stderr
-
-
-def _env(cwd: Path) -> dict:
-    env = dict(os.environ, BVI_QUIET="1", BVI_DASK_SCHEDULER="serial", PYTHONPATH=str(cwd))
+def _env(cwd: Path, module: str = "") -> dict:
+    env = dict(os.environ, BVI_QUIET="1", BVI_DASK_SCHEDULER="serial", PYTHONPATH=str(cwd), **ENV.get(module, {}))
     env.pop("CI", None)
     return env
 
 
-def run_module(module: str, tests: list, budget: float, out: Path) -> dict:
-    """Mutate one module for at most `budget` s; ``{status: [mutant names]}`` and the survivors' diffs."""
-    with tempfile.TemporaryDirectory(prefix=f"bvi-mutmut-{module}-") as tmp:
-        work = workspace(Path(tmp), module, tests)
-        log = open(out / f"{module}.run.log", "w")
-        proc = subprocess.Popen([sys.executable, "-m", "mutmut", "run", "--max-children", "1"], cwd=work,
-                                env=_env(work), stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
-        t0 = time.monotonic()
-        try:
-            proc.wait(timeout=budget)
-            finished = True
-        except subprocess.TimeoutExpired:
-            finished = False
-        finally:                                   # also on Ctrl-C / SIGTERM: never leave mutmut running
-            if proc.poll() is None:
-                os.killpg(proc.pid, signal.SIGTERM)
-                try:
-                    proc.wait(timeout=30)
-                except subprocess.TimeoutExpired:
-                    os.killpg(proc.pid, signal.SIGKILL)
-                    proc.wait(timeout=30)
-            log.close()
-        seconds = time.monotonic() - t0
-        listing = _mutmut("results", "--all", "true", cwd=work)
-        status = {}
-        for line in listing.splitlines():
-            m = re.match(r"\s*(\S+__mutmut_\d+): (.+)$", line)
-            if m:
-                status.setdefault(m.group(2).strip(), []).append(m.group(1))
-        survivors = status.get("survived", [])
-        diffs = [f"# {name}\n{_mutmut('show', name, cwd=work)}" for name in survivors]
-        (out / f"{module}.survivors.txt").write_text("\n".join(diffs), encoding="utf-8")
-    return {"module": module, "finished": finished, "seconds": seconds, "status": status, "diffs": diffs}
+def refresh_tests(work: Path) -> None:
+    """Copy the repository's tests into an existing mutmut copy (``--work``; its sources stay as they were)."""
+    shutil.copytree(ROOT / "tests", work / "tests", ignore=shutil.ignore_patterns("__pycache__"), dirs_exist_ok=True)
+    with open(work / "tests" / "conftest.py", "a", encoding="utf-8") as fh:
+        fh.write(FRESH_MEMOS)
+
+
+def run_module(module: str, tests: list, budget: float, out: Path, keep: Path | None = None) -> dict:
+    """Mutate one module for at most `budget` s; ``{status: [mutant names]}`` and the survivors' diffs.
+
+    With `keep`, the copy lives in ``keep/<module>`` and is kept: a second run there resumes (finished
+    mutants keep their results; the tests are refreshed from the repository, and mutmut runs the
+    stats of the new tests and reruns the survivors and "no tests" mutants of the functions they call).
+    """
+    if keep is None:
+        with tempfile.TemporaryDirectory(prefix=f"bvi-mutmut-{module}-") as tmp:
+            return _run_in(workspace(Path(tmp), module, tests), module, budget, out)
+    work = keep / module
+    if (work / "mutants").is_dir():
+        refresh_tests(work)
+    else:
+        work.mkdir(parents=True, exist_ok=True)
+        workspace(work, module, tests)
+    return _run_in(work, module, budget, out)
+
+
+def _run_in(work: Path, module: str, budget: float, out: Path) -> dict:
+    """``mutmut run`` in the copy `work` for at most `budget` s, then its results and survivors."""
+    log = open(out / f"{module}.run.log", "w")
+    proc = subprocess.Popen([sys.executable, "-m", "mutmut", "run", "--max-children", "1"], cwd=work,
+                            env=_env(work, module), stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    t0 = time.monotonic()
+    try:
+        proc.wait(timeout=budget)
+        finished = True
+    except subprocess.TimeoutExpired:
+        finished = False
+    finally:                                   # also on Ctrl-C / SIGTERM: never leave mutmut running
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGTERM)
+            try:
+                proc.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                os.killpg(proc.pid, signal.SIGKILL)
+                proc.wait(timeout=30)
+        log.close()
+    seconds = time.monotonic() - t0
+    return dict(summarise(work, module, out), finished=finished, seconds=seconds)
+
+
+#: Mutant script: the diffs of the named mutants of one source file, in one process (``mutmut show``
+#: per mutant costs seconds each under load).
+_DIFFS = ("import sys; from pathlib import Path; from mutmut.mutation.diff_apply import get_diff_for_mutant\n"
+          "for n in sys.argv[2:]: print('# ' + n); print(get_diff_for_mutant(n, path=Path(sys.argv[1]))); print()")
+
+
+def summarise(work: Path, module: str, out: Path) -> dict:
+    """Counts and survivors of the mutmut copy `work`, read from its ``mutants/*.meta`` files (so that a
+    run stopped at any point is read as far as it got); the survivors' diffs go to
+    ``<out>/<module>.survivors.txt`` (written before anything slow is asked of mutmut)."""
+    from mutmut.stats import status_by_exit_code
+
+    source = f"bvi_lib/{PATH[module]}.py"
+    meta = json.loads((work / "mutants" / f"{source}.meta").read_text(encoding="utf-8"))
+    status = {}
+    for name, code in sorted(meta["exit_code_by_key"].items()):
+        status.setdefault(status_by_exit_code[code], []).append(name)
+    survivors = status.get("survived", [])
+    (out / f"{module}.survivors.txt").write_text("\n".join(survivors) + "\n", encoding="utf-8")
+    proc = subprocess.run([sys.executable, "-c", _DIFFS, source, *survivors], cwd=work, capture_output=True,
+                          text=True, timeout=600, env=_env(work, module))
+    diffs = proc.stdout if proc.returncode == 0 else proc.stdout + proc.stderr
+    (out / f"{module}.survivors.txt").write_text(diffs, encoding="utf-8")
+    return {"module": module, "status": status, "diffs": [diffs] if survivors else []}
+
+
+#: The columns of ``--summary``'s table row (after the module and its number of mutants).
+TABLE = ("killed", "survived", "timeout", "no tests", "not checked")
 
 
 def _stop_on_sigterm(signum, frame):
@@ -173,6 +250,10 @@ def main(argv=None) -> int:
     ap.add_argument("--budget", type=float, default=300.0, help="seconds of mutmut per module (default 300)")
     ap.add_argument("--tests", nargs="*", help="test files to run instead of the module's default ones")
     ap.add_argument("--out", default=None, help="folder for the logs and survivors (default: a temporary one)")
+    ap.add_argument("--work", default=None, help="keep each module's mutmut copy in WORK/<module> (outside the "
+                    "repository) and resume an existing one")
+    ap.add_argument("--summary", action="store_true", help="with --work: only read the kept copies (counts and "
+                    "survivors as far as their runs got), run nothing")
     ap.add_argument("--list", action="store_true", help="list the modules and their default tests")
     args = ap.parse_args(argv)
     if args.list or not args.modules:
@@ -189,11 +270,21 @@ def main(argv=None) -> int:
     if out == ROOT or ROOT in out.parents:
         ap.error(f"--out must lie outside the repository {ROOT} (mutation runs never write the tree)")
     out.mkdir(parents=True, exist_ok=True)
+    keep = Path(args.work).resolve() if args.work else None
+    if keep is not None and (keep == ROOT or ROOT in keep.parents):
+        ap.error(f"--work must lie outside the repository {ROOT}")
+    if args.summary and keep is None:
+        ap.error("--summary reads the copies kept by --work: give --work")
     for mod in args.modules:
-        r = run_module(mod, args.tests or CORE[mod], args.budget, out)
-        counts = ", ".join(f"{len(v)} {k}" for k, v in sorted(r["status"].items()))
-        print(f"{mod}: {counts or 'no mutants run'} in {r['seconds']:.0f} s"
-              f"{'' if r['finished'] else ' (budget reached: the rest not run)'}")
+        if args.summary:
+            r = summarise(keep / mod, mod, out)
+            print(f"| {mod} | {sum(len(v) for v in r['status'].values())} | "
+                  + " | ".join(str(len(r["status"].get(k, []))) for k in TABLE) + " |")
+        else:
+            r = run_module(mod, args.tests or CORE[mod], args.budget, out, keep)
+            counts = ", ".join(f"{len(v)} {k}" for k, v in sorted(r["status"].items()))
+            print(f"{mod}: {counts or 'no mutants run'} in {r['seconds']:.0f} s"
+                  f"{'' if r['finished'] else ' (budget reached: the rest not run)'}")
         for d in r["diffs"]:
             print(d)
     print(f"logs and survivors: {out}")
