@@ -340,3 +340,40 @@ def test_integrate_linear_damped_oscillator_converges_to_the_exact_response():
     (xi, vi, ai), _ = run(0.02, np.array([1]), np.array([0]), np.array([-16]))       # ints: w = 4
     (xf, vf, af), _ = run(0.02)
     np.testing.assert_array_equal(np.stack([xi, vi, ai]), np.stack([xf, vf, af]))
+
+
+def test_coupled_kernel_with_more_axles_than_modes_matches_the_iterative_scheme():
+    """A two-axle rigid bar (bounce and pitch) on a one-mode span: more axles than modes, so the
+    coupled kernel assembles and solves the bridge block itself instead of the Woodbury update.
+    Reference: the iterative scheme (fixed-point iteration of the same step equations to 1e-12), a
+    different solution method; the default blocks of run_coupled must equal one_vehicle's (a mutant
+    that read the number of axles from the number of modes survived mutation testing, issue 21.6)."""
+    n, dt, v, L = 400, 1e-3, 10.0, 20.0
+    t = np.arange(n) * dt
+    x = np.stack([v * t, v * t - 2.0], axis=1)                         # front and rear axle (m)
+    on = (x >= 0) & (x <= L)
+    phi = (np.sin(np.pi * x / L) * on)[:, :, None]                      # (n, 2 axles, 1 mode)
+    dphi = (np.pi / L * np.cos(np.pi * x / L) * on)[:, :, None]
+    u0 = np.zeros((n, 2)); du0 = np.zeros((n, 2))
+    m, J, kt, ct = 2000.0, 1500.0, 2e5, 3e3
+    A = np.array([[1.0, 1.0], [1.0, -1.0]])                             # axle k: bounce +- 1 m x pitch
+    Mv = np.diag([m, J]); Kv = A.T @ np.diag([kt, kt]) @ A; Cv = A.T @ np.diag([ct, ct]) @ A
+    vehicle = (Mv, Cv, Kv, A, np.array([kt, kt]), np.array([ct, ct]), np.array([-m / 2 * 9.81] * 2))
+    bridge = (np.array([(2 * np.pi * 4.0) ** 2]), np.array([2 * 0.02 * 2 * np.pi * 4.0]))
+    state0 = (np.zeros(3), np.zeros(3), np.zeros(3))
+    k = newmark.newmark_constants(dt)
+
+    def outs():
+        return tuple([np.zeros((n, 1)) for _ in range(3)] + [np.zeros((n, 2)) for _ in range(3)] + [np.zeros((n, 2))])
+    default, explicit, iterative = outs(), outs(), outs()
+    assert newmark.run_coupled(bridge, vehicle, (phi, dphi, u0, du0), v, k, state0, default)[0] == newmark.OK
+    assert newmark.run_coupled(bridge, vehicle, (phi, dphi, u0, du0), v, k, state0, explicit,
+                               newmark.one_vehicle(2, 2))[0] == newmark.OK
+    status, _ = newmark.run_iterative(bridge, vehicle, (phi, dphi, u0, du0), v, k, state0, (1e-12, 1e-14, 200),
+                                      iterative, np.zeros(n, dtype=np.int64))
+    assert status == newmark.OK
+    for a, b in zip(default, explicit):
+        np.testing.assert_array_equal(a, b)
+    assert np.abs(default[0]).max() > 1e-6                              # the span does deflect
+    for a, b in zip(default, iterative):
+        np.testing.assert_allclose(a, b, rtol=0, atol=1e-7 * max(np.abs(b).max(), 1e-30))
