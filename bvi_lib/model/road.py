@@ -308,6 +308,11 @@ class RoadProfile(Road):
         """Target one-sided displacement PSD ``G_d(n)`` (m^3), Eq. (3.21)."""
         return self.Gd_n0 * (np.asarray(n, dtype=float) / self.n0) ** (-self.waviness)
 
+    def window(self, x, derivative: int = 0) -> np.ndarray:
+        """The raised-cosine end taper over ``taper`` m at each end (1 inside), or its slope (1/m),
+        at positions x (m), shape of x: the profile is the cosine sum times this."""
+        return self._window(np.asarray(x, dtype=float), derivative)
+
     def _window(self, x, derivative=0):
         T, L = float(self.taper), self.length
         if T == 0:
