@@ -71,13 +71,13 @@ from ..infra.checks import (check_array, check_bool, check_callable, check_insta
                             check_path)
 from ..infra.sweep import point_seed
 from ..model.vehicles import QuarterCar
-from .likelihood import (MU_DEGREE, Posterior, SyntheticLikelihood, band_matrix, check_levels, check_record,
+from .likelihood import (MU_DEGREE, Posterior, SyntheticLikelihood, band_lines, check_levels, check_record,
                          features, features_many, posterior)
 from .pass_batch import SIMULATION, PassBatch
 from .pass_model import PassModel
 
 __all__ = ["MU_DEGREE", "TABLE_STEP", "Likelihood", "PassBatch", "PassModel", "Posterior", "SyntheticLikelihood",
-           "band_matrix", "check_levels", "check_record", "clear_memory", "features", "features_many", "posterior",
+           "band_lines", "check_levels", "check_record", "clear_memory", "features", "features_many", "posterior",
            "prestress_posterior", "synthetic_likelihood"]
 
 #: Default likelihood table: every 10 % of the prior range.

@@ -54,8 +54,8 @@ def features_many(records, dt: float, band=(0.0, 8.5), n_bands: int | None = Non
                   vehicle: QuarterCar | None = None) -> np.ndarray:
     """:func:`features` of many records of one length at once: (n, n_samples) -> (n, n_bands).
 
-    The band means are one product ``|A|^2 W`` with the (n_lines, n_bands) averaging matrix
-    ``W`` of :func:`band_matrix`; the same numbers as the record-by-record sums to round-off.
+    The band means are sums over the contiguous runs of spectral lines of :func:`band_lines`,
+    in the order of the record-by-record sums.
     """
     a = check_array("records", records, ndim=None)
     if a.ndim != 2 or a.shape[1] < 16:
@@ -70,14 +70,15 @@ def features_many(records, dt: float, band=(0.0, 8.5), n_bands: int | None = Non
             raise ValueError("response='contact' needs the vehicle (a QuarterCar)")
         check_instance("vehicle", vehicle, QuarterCar, "(the contact-point relation is written for a quarter car)")
         spec = spec * np.abs(contact_transfer(f, vehicle))
-    power = spec ** 2 @ band_matrix(a.shape[1], dt, band, n_bands)               # band means
+    lines, starts, count = band_lines(a.shape[1], dt, band, n_bands)
+    power = np.add.reduceat(spec[:, lines] ** 2, starts, axis=1) / count            # band means
     return np.log(power + 1e-300)
 
 
-def band_matrix(n: int, dt: float, band=(0.0, 8.5), n_bands: int | None = None) -> np.ndarray:
-    """Averaging matrix of the bands of :func:`features` for records of `n` samples at `dt`:
-    ``W[i, b] = 1 / count_b`` when spectral line ``i`` (of ``rfftfreq(n, dt)``) lies in band ``b``,
-    shape (n // 2 + 1, n_bands)."""
+def band_lines(n: int, dt: float, band=(0.0, 8.5), n_bands: int | None = None) -> tuple:
+    """The bands of :func:`features` for records of `n` samples at `dt`: ``lines`` (the indices
+    into ``rfftfreq(n, dt)`` inside `band`, increasing), ``starts`` (n_bands,: where each band's
+    run of lines begins in ``lines``) and ``count`` (n_bands,: lines per band, all >= 1)."""
     f_lo, f_hi = check_band("band", band, 0.5 / dt)
     f = np.fft.rfftfreq(n, dt)
     if n_bands is None:
@@ -95,9 +96,8 @@ def band_matrix(n: int, dt: float, band=(0.0, 8.5), n_bands: int | None = None) 
         b = int(np.argmin(count))
         raise ValueError(f"band {edges[b]:.3g}-{edges[b + 1]:.3g} Hz holds no spectral line: the record "
                          f"({n * dt:.3g} s) resolves {1 / (n * dt):.3g} Hz; use fewer bands")
-    W = np.zeros((f.size, n_bands))
-    W[np.flatnonzero(inside), which[inside]] = 1.0 / count[which[inside]]
-    return W
+    lines = np.flatnonzero(inside)
+    return lines, np.searchsorted(which[lines], np.arange(n_bands)), count
 
 
 def check_record(name: str, record) -> np.ndarray:
