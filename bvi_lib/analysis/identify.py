@@ -73,7 +73,7 @@ from ..infra.sweep import point_seed
 from ..model.vehicles import QuarterCar
 from .likelihood import (MU_DEGREE, Posterior, SyntheticLikelihood, band_lines, check_levels, check_record,
                          features, features_many, posterior)
-from .pass_batch import SIMULATION, PassBatch
+from .pass_batch import PassBatch
 from .pass_model import PassModel
 
 __all__ = ["MU_DEGREE", "TABLE_STEP", "Likelihood", "PassBatch", "PassModel", "Posterior", "SyntheticLikelihood",
@@ -169,8 +169,9 @@ def synthetic_likelihood(model: PassModel, table_levels=None, n_sims: int = 100,
         cache_dir = check_path("cache_dir", cache_dir)
     if progress is not None:
         check_bool("progress", progress)
-    key = dict(model.key(table_levels), table_levels=list(table_levels), n_sims=n_sims, seed=int(seed),
-               simulation=SIMULATION)
+    # the key leaves out how a pass is simulated: PassBatch and simulate agree to ~1e-8 (pass_batch), so the
+    # tables cached before it stay valid
+    key = dict(model.key(table_levels), table_levels=list(table_levels), n_sims=n_sims, seed=int(seed))
     memo_key = hashlib.sha256(repr(sorted(key.items())).encode()).hexdigest()
     if memo_key in _MEMO:
         return _MEMO[memo_key]

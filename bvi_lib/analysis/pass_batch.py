@@ -37,10 +37,6 @@ from ..solve.precompute import Precomputation, initial_table, profile_step, prof
 from ..solve.simulate import Convoy, axle_key, initial_state, run_kernel, simulate, time_grid
 from ..model.vehicles import as_systems
 
-#: Names the way passes are simulated, in the likelihood tables' cache key (tables simulated through
-#: ``simulate`` before it differ by ~1e-8 relative: not mixed).
-SIMULATION = "PassBatch: exact DFT road on the axle grid"
-
 #: Passes per FFT / kernel batch (bounds the work arrays: 64 x 6001 complex = 6 MB).
 BATCH = 64
 

@@ -65,7 +65,8 @@ class PassModel:
         object.__setattr__(self, "band", check_band("band", self.band, 0.5 / self.dt))
         check_callable("bridge_of", self.bridge_of, "level (%) -> Bridge")
         check_callable("road_of", self.road_of, "seed -> RoadProfile")
-        bridge = check_instance("bridge_of(100.0)", self.bridge_of(100.0), Bridge, "(bridge_of maps a level to a Bridge)")
+        # level 0: the length of any level, without the buckling load a prestressed Bridge computes
+        bridge = check_instance("bridge_of(0.0)", self.bridge_of(0.0), Bridge, "(bridge_of maps a level to a Bridge)")
         # samples of a pass record, entry to exit of the axle: L / (v dt) + 1 (computed once: a Bridge costs ms)
         object.__setattr__(self, "n_record", int(round(bridge.length / (self.speed * self.dt))) + 1)
 

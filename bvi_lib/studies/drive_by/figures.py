@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import matplotlib.pyplot as plt
 import numpy as np
-import pandas as pd
 
 from ...infra.checks import check_array, check_instance, check_int, check_mapping, check_real
 
@@ -118,6 +117,8 @@ def fig_calibration(cals, bins: int = 10):
 
 def fig_budget(frame):
     """Median 95 % interval width per factor (one panel per factor), both hypotheses."""
+    import pandas as pd                    # here: the panel (HYP_STYLE) does not need pandas
+
     check_instance("frame", frame, pd.DataFrame, "(from budget)")
     factors = list(dict.fromkeys(frame.index.get_level_values("factor")))
     fig, axes = plt.subplots(1, len(factors), figsize=(3.0 * len(factors), 3.4), sharey=True)

@@ -24,7 +24,6 @@ from pathlib import Path
 import warnings
 
 import numpy as np
-import pandas as pd
 
 from ...model.bridge import G, Bridge
 from ...infra.cache import cached
@@ -36,7 +35,6 @@ from ...analysis.identify import PassModel, posterior, synthetic_likelihood
 from ...solve.metrics import amplitude_spectrum
 from ...model.modal import modal_analysis
 from ...solve.precompute import Precomputation
-from ...solve.reference import yang_contact_point
 from ...model.road import ISO_CLASSES, RoadProfile, ShiftedProfile
 from ...solve.simulate import simulate
 from ...infra.sweep import sweep
@@ -74,7 +72,7 @@ def base_model(hypothesis: str = "effective", speed: float = 10.0, vehicle=None,
     speed = check_real("speed [m/s]", speed, 0.0, lo_open=True)
     noise_std = check_real("noise_std [m/s^2]", noise_std, 0.0)
     approach = check_real("approach_length [m]", kw.get("approach_length", 0.0), 0.0)
-    length = chapter4_bridge(100.0).length + approach    # the road covers the approach
+    length = chapter4_bridge(0.0).length + approach    # the road covers the approach (level 0: no buckling load)
     return PassModel(vehicle, speed, dt, bridge_map(hypothesis), road_map(road_class, length), noise_std, **kw)
 
 
@@ -231,7 +229,7 @@ def _variant(hypothesis: str, factor: str, value) -> PassModel:
 
 
 def budget(cache_dir=None, hypotheses=HYPOTHESES, factors=None, n_truths: int = 24, n_sims: int = 100,
-           table_step: float = 10.0, seed: int = 10, prob: float = 0.95) -> pd.DataFrame:
+           table_step: float = 10.0, seed: int = 10, prob: float = 0.95) -> "pd.DataFrame":
     """Median width of the `prob` credible interval, one factor at a time (module docstring).
 
     Returns
@@ -280,11 +278,13 @@ def budget(cache_dir=None, hypotheses=HYPOTHESES, factors=None, n_truths: int = 
                     w = float(np.median(cal.width(k)))
                     shown = k if factor == "passes" else value
                     rows.append((h, factor, shown if isinstance(shown, str) else f"{shown:g}", w, w / 2, cal.coverage(k)))
+    import pandas as pd                    # here: the panel does not need pandas
+
     return pd.DataFrame(rows, columns=["hypothesis", "factor", "value", "median width [%]", "+- [%]", "coverage"]
                         ).set_index(["hypothesis", "factor", "value"])
 
 
-def hypothesis_frequencies(levels=(0, 50, 100, 140)) -> pd.DataFrame:
+def hypothesis_frequencies(levels=(0, 50, 100, 140)) -> "pd.DataFrame":
     """f1, f2 (Hz) of the chapter-4 bridge under both hypotheses, and P / P_cr of one span, per prestress level.
 
     (Named ``frequency_table`` before issue 23, a name that clashed with
@@ -305,6 +305,8 @@ def hypothesis_frequencies(levels=(0, 50, 100, 140)) -> pd.DataFrame:
             f = modal_analysis(bridge_map(h)(float(lv)), 2).frequencies_hz
             row[f"{h}: f1 [Hz]"], row[f"{h}: f2 [Hz]"] = round(float(f[0]), 3), round(float(f[1]), 3)
         rows.append(row)
+    import pandas as pd
+
     return pd.DataFrame(rows).set_index("level [%]").round({"P/P_cr": 4})
 
 
@@ -372,6 +374,8 @@ def yang_demo(span: float = 25.0, EI: float = 5.0e9, m: float = 2000.0, speed: f
         res = simulate(bridge, car, speed, dt=dt, n_modes=1, initial="none", method="fe", n_elements=40)
     t = res.time
     sim = res.displacement_under_wheels()[:, 0]
+    from ...solve.reference import yang_contact_point    # here: scipy.integrate is not needed by the panel
+
     closed = yang_contact_point(bridge, car.mv * G, speed, t)
     f, A_sim = amplitude_spectrum(contact_acceleration(res.vehicle_acceleration, dt, car), dt)
     _, A_closed = amplitude_spectrum(yang_contact_point(bridge, car.mv * G, speed, t, derivative=2), dt)
