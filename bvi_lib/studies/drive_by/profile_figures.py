@@ -120,7 +120,7 @@ def fig_robustness(table):
 
 def fig_detectability(table):
     """Fraction of truths whose centre-support settlement is found (P >= 0.95), per class and speed."""
-    check_instance("table", table, pd.DataFrame, "(from detectability)")
+    check_instance("table", table, pd.DataFrame, "(from settlement_detection)")
     fig, ax = plt.subplots(figsize=(8, 3.6))
     for i, ((cls, v), sub) in enumerate(table.groupby(level=[0, 1])):
         s = sub.reset_index()

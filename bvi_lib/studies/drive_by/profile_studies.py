@@ -147,7 +147,7 @@ def fit_cases(tables, undamped_tables, n_cases: int = 10, n_passes: int = 10, se
     return pd.DataFrame(rows, columns=["case", "flagged", "camber coverage", "camber bias [points]"]).set_index("case")
 
 
-def detectability(cache_dir=None, classes=("A", "B"), speeds=(10.0, 20.0), magnitudes_mm=(0.0, 1.0, 2.0, 4.0, 8.0),
+def settlement_detection(cache_dir=None, classes=("A", "B"), speeds=(10.0, 20.0), magnitudes_mm=(0.0, 1.0, 2.0, 4.0, 8.0),
                   n_truths: int = 5, n_passes: int = 10, seed: int = 7170, progress=None) -> pd.DataFrame:
     """Settlement of the centre support found from `n_passes` passes of the known base car.
 
@@ -193,7 +193,7 @@ def detectability(cache_dir=None, classes=("A", "B"), speeds=(10.0, 20.0), magni
 
 
 def _settlement_point(setup, tab, bridge_of, n_passes):
-    """The detectability study's point function for one (class, speed): closes over its setup and tables
+    """The settlement-detection study's point function for one (class, speed): closes over its setup and tables
     (described in the sweep's key)."""
     def one(s_mm, j, seed_sequence):
         lv_seed, pass_seed = seed_sequence.spawn(2)
@@ -208,7 +208,7 @@ def _settlement_point(setup, tab, bridge_of, n_passes):
 def smallest_detected(table: pd.DataFrame, rate: float = 0.8) -> pd.Series:
     """Per (class, speed): the smallest settlement (mm) detected in at least `rate` of the truths (NaN if none)."""
     check_real("rate", rate, 0.0, 1.0)
-    check_instance("table", table, pd.DataFrame, "(from detectability)")
+    check_instance("table", table, pd.DataFrame, "(from settlement_detection)")
     out = {}
     for (cls, v), sub in table.groupby(level=[0, 1]):
         s = sub.reset_index()
@@ -257,5 +257,9 @@ def ridge(bridge_of=None, levels=np.arange(0.0, 141.0, 2.0), eccentricity=np.lin
             "kappa": profile_coefficients(bridge_of, REFERENCE, levels, f)["kappa"]}
 
 
+#: The old name of :func:`settlement_detection` (``bvi_lib.solve.metrics.detectability`` is another
+#: thing: the spectral separation of two prestress levels over road realizations).
+detectability = settlement_detection
+
 __all__ = ["REFERENCE", "HYPOTHESIS_MAPS", "internal_tendon_bridge", "base_setup", "base_tables", "make_passes",
-           "unimodality", "fit_cases", "detectability", "smallest_detected", "hypothesis_separation", "ridge"]
+           "unimodality", "fit_cases", "settlement_detection", "detectability", "smallest_detected", "hypothesis_separation", "ridge"]
