@@ -57,6 +57,7 @@ Units: % of the practical prestress for levels, m/s^2 for records, Hz.
 """
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import warnings
 from dataclasses import dataclass
@@ -77,7 +78,7 @@ from .pass_batch import PassBatch
 from .pass_model import PassModel
 
 __all__ = ["MU_DEGREE", "TABLE_STEP", "Likelihood", "PassBatch", "PassModel", "Posterior", "SyntheticLikelihood",
-           "band_lines", "check_levels", "check_record", "clear_memory", "features", "features_many", "posterior",
+           "band_lines", "check_levels", "check_record", "clear_memory", "settings_of", "features", "features_many", "posterior",
            "prestress_posterior", "synthetic_likelihood"]
 
 #: Default likelihood table: every 10 % of the prior range.
@@ -229,27 +230,38 @@ def posterior_settings(args: tuple, model, levels, likelihood, legacy: dict) -> 
     return model, levels, likelihood
 
 
-def _typed(name: str, value, cls, keywords: tuple, legacy: dict):
-    """`value` (a `cls`), or a `cls` made from the legacy keywords of its fields; never both."""
-    given = [k for k in keywords if k in legacy]
+def settings_of(func: str, name: str, value, cls, legacy: dict):
+    """`value` (a `cls`, a frozen settings dataclass), or a `cls` made from the keywords in `legacy`
+    that are its fields (taken out of `legacy`); a TypeError naming both when both are given.
+
+    The shorthand of :func:`prestress_posterior` and
+    :func:`bvi_lib.studies.drive_by.posterior.profile_posterior`: each legacy keyword is a field.
+    """
+    fields = [f.name for f in dataclasses.fields(cls) if f.init]
+    given = [k for k in fields if k in legacy]
     if value is not None:
         if given:
-            raise TypeError(f"give either {name}= (a {cls.__name__}) or its fields ({', '.join(given)}), not both")
+            raise TypeError(f"{func}: give either {name}= (a {cls.__name__}) or its fields ({', '.join(given)}), "
+                            f"not both")
         return check_instance(name, value, cls)
-    fields = {k: legacy[k] for k in given}
-    if cls is Likelihood:
-        return Likelihood(**fields)
-    missing = [k for k in ("vehicle", "speed", "dt", "bridge_of", "road_of") if k not in fields]
+    return cls(**{k: legacy.pop(k) for k in given})
+
+
+def _typed(name: str, value, cls, keywords: tuple, legacy: dict):
+    """`value` (a `cls`), or a `cls` made from the legacy keywords of its fields; never both."""
+    if value is not None or cls is Likelihood:
+        return settings_of("prestress_posterior", name, value, cls, legacy)
+    missing = [k for k in ("vehicle", "speed", "dt", "bridge_of", "road_of") if k not in legacy]
     if missing:
         raise TypeError(f"prestress_posterior needs model= (a PassModel) or {', '.join(missing)}")
-    check_instance("vehicle", fields["vehicle"], QuarterCar, "(drive-by identification is written for a quarter car)")
-    check_callable("bridge_of", fields["bridge_of"], "level (%) -> Bridge")
-    check_callable("road_of", fields["road_of"], "seed -> RoadProfile")
-    fields["speed"] = check_number("speed [m/s]", fields["speed"])
-    fields["dt"] = check_number("dt [s]", fields["dt"])
-    if "band" in fields:
-        fields["band"] = tuple(fields["band"])
-    return PassModel(**fields)
+    check_instance("vehicle", legacy["vehicle"], QuarterCar, "(drive-by identification is written for a quarter car)")
+    check_callable("bridge_of", legacy["bridge_of"], "level (%) -> Bridge")
+    check_callable("road_of", legacy["road_of"], "seed -> RoadProfile")
+    legacy["speed"] = check_number("speed [m/s]", legacy["speed"])
+    legacy["dt"] = check_number("dt [s]", legacy["dt"])
+    if "band" in legacy:
+        legacy["band"] = tuple(legacy["band"])
+    return settings_of("prestress_posterior", name, None, cls, legacy)
 
 
 def as_records(passes) -> list:
