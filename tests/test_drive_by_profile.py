@@ -427,3 +427,14 @@ def test_every_robustness_row_perturbs_what_it_names():
             assert car.cv == (rb.BASE_CAR.cv if row.cv is None else row.cv)
             assert st.speed == pytest.approx(SETUP.speed * (1 + sign * row.speed))
             assert st.road_class == (row.road_class or SETUP.road_class) and st.noise_std == row.noise
+
+
+def test_profile_posterior_settings_type_and_its_keywords():
+    """ProfileSettings or its fields as keywords, never both; an unknown keyword lists the valid ones
+    (both refused before any table is simulated)."""
+    s = posterior.ProfileSettings(n_road=8)
+    assert s.n_road == 8 and s.reference is None
+    with pytest.raises(TypeError, match="settings.*n_road"):
+        posterior.profile_posterior([], T.VehiclePrior(), SETUP, lambda p: REF, s, n_road=8)
+    with pytest.raises(TypeError, match="n_roads.*valid.*n_road"):
+        posterior.profile_posterior([], T.VehiclePrior(), SETUP, lambda p: REF, n_roads=8)

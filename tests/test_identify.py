@@ -259,3 +259,66 @@ def test_passes_take_a_child_stream_seed():
     for bad in ([], [0, -1]):
         with pytest.raises(ValueError, match="seed"):
             model.passes(70.0, 1, bad)
+
+
+def test_pass_batch_matches_simulate_pass_by_pass():
+    """Independent method: PassBatch (the road as an exact inverse DFT of its cosines on the axle grid,
+    the kernel called directly) against bvi.simulate of the same pass (a cubic-Hermite table of the
+    road's FFT interpolant, relative error ~2e-6 on the shortest wavelength): records within 1e-6 of
+    their peak, features (log band powers) within 1e-6 absolute; same seeds, same roads."""
+    from bvi_lib.analysis.pass_batch import PassBatch
+    car = bvi.QuarterCar(mv=1000.0, kv=4.0e4, cv=0.0)
+    for speed, cls, noise in ((10.0, "A", 0.0), (30.0, "C", 0.01)):
+        model = identify.PassModel(car, speed, 1e-3, lambda pct: thesis.chapter4_bridge(pct),
+                                   lambda s, c=cls: bvi.RoadProfile(c, 60.0, seed=s, amplitude="iso"), noise)
+        tables = model.tables(60.0)
+        batch = PassBatch(tables, car, speed, 1e-3, model.road_of, "exact", 0.0, model.n_record, noise)
+        assert batch.direct
+        for k in range(3):
+            road_seed, noise_seed = np.random.SeedSequence([4, k]).spawn(2)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", UserWarning)
+                res = bvi.simulate(tables.bridge, car, speed, dt=1e-3, modes=tables, road=model.road_of(road_seed))
+            ref = res.vehicle_acceleration[res.bridge_record()]
+            if noise:
+                ref = ref + np.random.default_rng(noise_seed).normal(0.0, noise, ref.size)
+            got = model.record(tables, np.random.SeedSequence([4, k]))
+            assert got.shape == ref.shape == (model.n_record,)
+            assert np.max(np.abs(got - ref)) < 1e-6 * np.max(np.abs(ref))
+            assert np.max(np.abs(model.features(got) - model.features(ref))) < 1e-6
+
+
+def test_features_many_equals_features_record_by_record():
+    """The vectorised features against the one-record function (the bincount of the band means)."""
+    rng = np.random.default_rng(2)
+    recs = rng.standard_normal((5, 3001))
+    one = np.array([identify.features(r, 1e-3, band=(0.5, 8.0), n_bands=12) for r in recs])
+    np.testing.assert_allclose(identify.features_many(recs, 1e-3, band=(0.5, 8.0), n_bands=12), one, rtol=1e-13)
+    f = np.fft.rfftfreq(3001, 1e-3)
+    spec = np.abs(np.fft.rfft((recs[0] - recs[0].mean()) * np.hanning(3001))) * 2.0 / np.hanning(3001).sum()
+    inside = (f >= 0.0) & (f < 8.5)                      # one band per line (default band and n_bands)
+    np.testing.assert_allclose(identify.features(recs[0], 1e-3), np.log(spec[inside] ** 2), rtol=1e-12)
+
+
+def test_prestress_posterior_settings_types_and_legacy_keywords(tmp_path):
+    """The typed call and the legacy keyword call give the same posterior; a type and one of its
+    fields, or an unknown keyword, is a TypeError naming them."""
+    car = bvi.QuarterCar(mv=1000.0, kv=4.0e4, cv=0.0)
+    bridge_of = lambda pct: thesis.chapter4_bridge(pct)                             # noqa: E731
+    road_of = lambda s: bvi.RoadProfile("A", 60.0, seed=s, amplitude="iso")         # noqa: E731
+    model = identify.PassModel(car, 10.0, 1e-3, bridge_of, road_of, n_bands=6)
+    passes = model.passes(50.0, 2, seed=3)
+    levels = np.arange(0.0, 141.0, 5.0)
+    small = identify.Likelihood(n_sims=10, table_levels=(0.0, 35.0, 70.0, 105.0, 140.0), seed=4)
+    typed = identify.prestress_posterior(passes, model, levels, likelihood=small, progress=False)
+    legacy = identify.prestress_posterior(passes, car, 10.0, 1e-3, bridge_of, road_of, levels, 0.0, n_bands=6, n_sims=10,
+                                          table_levels=[0.0, 35.0, 70.0, 105.0, 140.0], seed=4, progress=False)
+    np.testing.assert_array_equal(typed.density, legacy.density)
+    with pytest.raises(TypeError, match="likelihood.*n_sims"):
+        identify.prestress_posterior(passes, model, levels, likelihood=small, n_sims=10)
+    with pytest.raises(TypeError, match="model.*speed"):
+        identify.prestress_posterior(passes, model, levels, speed=10.0)
+    with pytest.raises(TypeError, match="n_sim.*valid.*n_sims"):
+        identify.prestress_posterior(passes, model, levels, n_sim=10)
+    with pytest.raises(ValueError, match="n_sims"):
+        identify.Likelihood(n_sims=2)

@@ -197,13 +197,15 @@ def sweep_section(n: int = 400, workers: int = 2) -> None:
 
 
 def identify_section() -> None:
-    """Print the time of a drive-by posterior from 10 passes: cold (likelihood table simulated),
-    warm from the disk cache (a new session) and warm in memory (a second call)."""
+    """Print the time of a drive-by posterior from 10 passes: cold (likelihood table simulated, in this
+    process: :class:`~bvi_lib.analysis.pass_batch.PassBatch`), warm from the disk cache (a new session)
+    and warm in memory (a second call); wall time and this process's CPU time (on a loaded machine
+    the wall time is mostly waiting for a core)."""
     from ..analysis import identify
     from ..studies.drive_by import base_model, bridge_map, road_map
 
     model = base_model("effective")
-    passes = [model.record(model.tables(70.0), s) for s in np.random.SeedSequence(1).spawn(10)]
+    passes = model.passes(70.0, 10, np.random.SeedSequence(1))
     levels = np.arange(0.0, 141.0, 1.0)
 
     def post(cache):
@@ -211,22 +213,19 @@ def identify_section() -> None:
                                             road_map("A"), levels, cache_dir=cache, progress=False)
     print("\nDrive-by posterior from 10 passes (chapter-4 bridge, 1000 kg car at 10 m/s, class A; "
           "table: 15 levels x 100 passes)")
+    times = []
     with tempfile.TemporaryDirectory() as cache:
-        identify.clear_memory()
-        t0 = time.perf_counter()
-        post(cache)
-        cold = time.perf_counter() - t0
-        identify.clear_memory()
-        t0 = time.perf_counter()
-        post(cache)
-        disk = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        p = post(cache)
-        memory = time.perf_counter() - t0
-    print(f"  {'cold (1500 passes simulated)':<44} {cold:8.2f} s")
-    print(f"  {'warm, table from the disk cache':<44} {disk:8.3f} s")
-    print(f"  {'warm, table in memory':<44} {memory:8.3f} s   (95 % interval {p.interval(0.95)[0]:.0f}-"
-          f"{p.interval(0.95)[1]:.0f} %, truth 70 %)")
+        for clear in (True, True, False):
+            if clear:
+                identify.clear_memory()
+            t0, c0 = time.perf_counter(), time.process_time()
+            p = post(cache)
+            times.append((time.perf_counter() - t0, time.process_time() - c0))
+    lo, hi = p.interval(0.95)
+    for (label, digits), (wall, cpu) in zip((("cold (1500 passes simulated)", 2), ("warm, table from the disk cache", 3),
+                                             ("warm, table in memory", 3)), times):
+        print(f"  {label:<44} {wall:8.{digits}f} s   (CPU {cpu:.{digits}f} s)")
+    print(f"  {'':<44} 95 % interval {lo:.0f}-{hi:.0f} %, truth 70 %")
 
 
 def profile_section() -> None:

@@ -223,43 +223,17 @@ def profile_tables(reference: Bridge, vehicle, setup: PassSetup, supports=None, 
     if memo_key in _MEMO:
         return _MEMO[memo_key]
     cars = prior.cars()
-    na = setup.n_approach
 
     def compute():
-        bridges = basis_bridges(reference, supports)
-        tables = {name: Precomputation(modal_analysis(b, setup.n_modes)) for name, b in bridges.items()}
-        bare = tables["weight"]
-
-        def point(j, r, seed_sequence):
-            car = cars[j]
-            if r < 0:                                           # the smooth runs of the superposition
-                resp = basis_responses(reference, car, setup, supports, tables)
-                cols = [resp["weight"], resp["camber"], resp["sag"]] + [resp[("settlement", k)] for k in supports]
-                return np.concatenate([profile_features(c, K) for c in cols])
-            rec = setup.simulate_pass(bare.bridge, car, seed_sequence, tables=bare, initial="none")
-            y = profile_features(rec.bridge, K)
-            f, X, _ = approach_lines(rec.approach, setup.dt)
-            X = X[(f >= edges[0]) & (f <= edges[-1])]          # the lines of the approach bands
-            return np.concatenate([y, X.real, X.imag])
-
-        rows = sweep(point, {"j": range(len(cars)), "r": range(-1, n_road)}, seed=seed, desc="drive-by tables",
-                     progress=progress, store=None if cache_dir is None else Path(cache_dir) / "sweeps", key=key)
-        n_cols = 3 + len(supports)
-        basis = np.array([rows.result(j=j, r=-1) for j in range(len(cars))]).reshape(len(cars), n_cols, K)
-        rest = np.array([[rows.result(j=j, r=r) for r in range(n_road)] for j in range(len(cars))])
-        weight_feat = basis[:, 0, :]                            # road-only = road run minus the weight response
-        road = rest[..., :K] - weight_feat[:, None, :]
-        n_lines = (rest.shape[-1] - K) // 2
-        return {"basis": basis.transpose(0, 2, 1), "road": road, "lines_re": rest[..., K:K + n_lines],
-                "lines_im": rest[..., K + n_lines:]}
+        return simulate_tables(reference, cars, setup, supports, n_road, seed, K, edges, key, cache_dir, progress)
 
     if cache_dir is not None:
         data = cached(Path(cache_dir) / f"driveby_tables_{memo_key[:16]}.npz", key, compute)
     else:
         data = compute()
+    na = setup.n_approach
     f_all = np.fft.rfftfreq(na, setup.dt)
-    band = (f_all >= edges[0]) & (f_all <= edges[-1])
-    f_lines = f_all[band]
+    f_lines = f_all[(f_all >= edges[0]) & (f_all <= edges[-1])]
     window_power = float(np.sum(np.hanning(na) ** 2))
     tab = ProfileTables(cars, np.asarray(data["basis"]), np.asarray(data["road"]),
                         np.asarray(data["lines_re"]) + 1j * np.asarray(data["lines_im"]), f_lines, window_power,
@@ -271,4 +245,37 @@ def profile_tables(reference: Bridge, vehicle, setup: PassSetup, supports=None, 
     return tab
 
 
-__all__ = ["as_range", "VehiclePrior", "vehicle_prior", "ProfileTables", "profile_tables", "feature_settings", "clear_memory"]
+def simulate_tables(reference: Bridge, cars, setup: PassSetup, supports, n_road: int, seed: int, K: int, edges,
+                    key: dict, cache_dir=None, progress=None) -> dict:
+    """The simulations behind :func:`profile_tables` (one sweep over cars x runs): per car the smooth
+    basis responses (run -1) and `n_road` road-only passes; returns the arrays the tables are made of,
+    ``basis`` (n_cars, K, 3 + n_sup), ``road`` (n_cars, n_road, K), ``lines_re``, ``lines_im``."""
+    bridges = basis_bridges(reference, supports)
+    tables = {name: Precomputation(modal_analysis(b, setup.n_modes)) for name, b in bridges.items()}
+    bare = tables["weight"]
+
+    def point(j, r, seed_sequence):
+        car = cars[j]
+        if r < 0:                                           # the smooth runs of the superposition
+            resp = basis_responses(reference, car, setup, supports, tables)
+            cols = [resp["weight"], resp["camber"], resp["sag"]] + [resp[("settlement", k)] for k in supports]
+            return np.concatenate([profile_features(c, K) for c in cols])
+        rec = setup.simulate_pass(bare.bridge, car, seed_sequence, tables=bare, initial="none")
+        y = profile_features(rec.bridge, K)
+        f, X, _ = approach_lines(rec.approach, setup.dt)
+        X = X[(f >= edges[0]) & (f <= edges[-1])]          # the lines of the approach bands
+        return np.concatenate([y, X.real, X.imag])
+
+    rows = sweep(point, {"j": range(len(cars)), "r": range(-1, n_road)}, seed=seed, desc="drive-by tables",
+                 progress=progress, store=None if cache_dir is None else Path(cache_dir) / "sweeps", key=key)
+    n_cols = 3 + len(supports)
+    basis = np.array([rows.result(j=j, r=-1) for j in range(len(cars))]).reshape(len(cars), n_cols, K)
+    rest = np.array([[rows.result(j=j, r=r) for r in range(n_road)] for j in range(len(cars))])
+    weight_feat = basis[:, 0, :]                            # road-only = road run minus the weight response
+    road = rest[..., :K] - weight_feat[:, None, :]
+    n_lines = (rest.shape[-1] - K) // 2
+    return {"basis": basis.transpose(0, 2, 1), "road": road, "lines_re": rest[..., K:K + n_lines],
+            "lines_im": rest[..., K + n_lines:]}
+
+
+__all__ = ["as_range", "VehiclePrior", "vehicle_prior", "ProfileTables", "profile_tables", "simulate_tables", "feature_settings", "clear_memory"]
