@@ -92,16 +92,23 @@ class PassBatch:
         """Elevation ``u0`` and its time rate ``du0`` under the axle, each (n_roads, n_steps): initial
         deflection plus the tapered roughness of each RoadProfile in `roads` (module docstring, step 1)."""
         P, L = self.P, self.tables.bridge.length
-        c = np.zeros((len(roads), P), dtype=complex)
-        dc = np.zeros_like(c)
+        h = np.zeros((len(roads), P // 2 + 1), dtype=complex)                    # half spectra (irfft)
+        dh = np.zeros_like(h)
         for j, road in enumerate(roads):
             n, amp, phase = road.components
             z = amp * np.exp(1j * phase)
             k = np.rint(n * L).astype(int) % P
-            np.add.at(c[j], k, z)
-            np.add.at(dc[j], k, 2j * np.pi * n * z)
-        r = (P * np.fft.ifft(c, axis=1)).real[:, self.grid]
-        dr = (P * np.fft.ifft(dc, axis=1)).real[:, self.grid]
+            k = np.where(k > P // 2, P - k, k)                                   # cos is even: fold to k <= P/2
+            z = np.where(np.rint(n * L).astype(int) % P > P // 2, np.conj(z), z)
+            dz = 2j * np.pi * n * amp * np.exp(1j * phase)
+            dz = np.where(np.rint(n * L).astype(int) % P > P // 2, np.conj(dz), dz)
+            np.add.at(h[j], k, z)
+            np.add.at(dh[j], k, dz)
+        # irfft(H)_m = (H_0 + 2 Re sum_k H_k e^{2 pi i k m / P} + H_{P/2} (-1)^m) / P: the cosine sum is
+        # P/2 irfft of H with the bins 1..P/2-1 (0 and P/2 carry no component of a road shorter than P/2 samples)
+        scale = np.where((np.arange(P // 2 + 1) == 0) | (2 * np.arange(P // 2 + 1) == P), P, P / 2)
+        r = np.fft.irfft(h * scale, n=P, axis=1)[:, self.grid]
+        dr = np.fft.irfft(dh * scale, n=P, axis=1)[:, self.grid]
         u0 = self.w0 + r * self.win
         du0 = self.speed * (self.dw0 + dr * self.win + r * self.dwin)
         return u0, du0
