@@ -25,12 +25,8 @@ KERNELS: dict = {}
 #: merging their branches.  A listed module is exempt from both limits.  An entry that no longer
 #: exceeds a limit fails test_allow_list_is_not_stale, so the list cannot silently excuse a module.
 BEING_SPLIT = {
-    "solve/simulate.py",                # simulate's stages and settings as types (issue 23)
     "solve/newmark.py",                 # the kernels' named step functions (issue 23)
-    "analysis/identify.py",             # prestress_posterior's settings, the identification modules
     "studies/drive_by/posterior.py",    # drive_by_posterior, the identification modules
-    "studies/drive_by/studies.py",      # the identification modules
-    "studies/drive_by/tables.py",       # profile_tables, the identification modules
     "app/bench.py",                     # its sections (the step and the posterior helpers edit it)
 }
 
