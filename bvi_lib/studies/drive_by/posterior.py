@@ -125,15 +125,7 @@ def drive_by_posterior(passes, tables: ProfileTables, bridge_of, reference: Brid
              else check_real("noise_std [m/s^2]", noise_std, 0.0, 100.0))
     m = _state_terms(tables, passes, sigma, maps, reference, levels, priors)
     L, post_s, sup, cols = _settlement_terms(tables, settlement, m, N)
-    top = np.max(L)
-    if not np.isfinite(top):
-        raise ValueError("the likelihood vanishes for every state of the prior (check the passes and the tables)")
-    w = np.exp(L - top)
-    total = w.sum()
-    log_evidence = float(top + np.log(total) - np.log(L.shape[1] * L.shape[2]))
-    w /= total
-
-    # marginals
+    w, log_evidence = _normalised(L)
     n_lv, n_d = m["states"]["level"].shape
     w_state = w.sum(axis=(0, 2)).reshape(n_lv, n_d)
     per = n_d // len(maps)
@@ -152,6 +144,17 @@ def drive_by_posterior(passes, tables: ProfileTables, bridge_of, reference: Brid
                       f"anything the model makes -- check the road class, the vehicle prior, the noise and the "
                       f"speed before reading the posterior", FitWarning, stacklevel=2)
     return post
+
+
+def _normalised(L) -> tuple:
+    """Posterior weights ``exp(L)`` normalised to 1, and the log evidence (the mean likelihood over the
+    equally weighted prior states and cars: ``L.shape[1] * L.shape[2]`` of them)."""
+    top = np.max(L)
+    if not np.isfinite(top):
+        raise ValueError("the likelihood vanishes for every state of the prior (check the passes and the tables)")
+    w = np.exp(L - top)
+    total = w.sum()
+    return w / total, float(top + np.log(total) - np.log(L.shape[1] * L.shape[2]))
 
 
 def _checked(passes, tables, bridge_of, reference, priors, settlement, levels, hypothesis) -> tuple:
