@@ -46,44 +46,74 @@ def test_loadtest_bounds_are_enforced():
 
 
 @pytest.mark.slow
-@pytest.mark.skipif(not os.environ.get("BVI_LOADTEST"), reason="opt-in until validated end to end on a quiet machine "
-                    "(BVI_LOADTEST=1): on the loaded machine it was written on (load 16-35) no page completed in time")
-def test_loadtest_small_reports_numbers_and_stops_its_server(capsys):
-    res = loadtest.run(students=2, duration=20.0, interval=3.0, pool=2, pool_wait=10.0)
+@pytest.mark.skipif(not Path(loadtest.browser_panels.CHROMIUM).exists(), reason="needs /usr/bin/chromium")
+def test_loadtest_small_reports_numbers_and_stops_its_server(capsys, tmp_path):
+    """Two students for 20 s on a pool of 2, and one headless Chromium page: every page renders its three panel
+    images (websocket students: the control comm's states; the browser: three <img> in the page), every move
+    redraws, the tool reports first renders, redraw times and memory samples, and afterwards the server and all
+    its kernels are gone.  No timing is asserted (a shared machine): the numbers are printed."""
+    res = loadtest.run(students=2, duration=20.0, interval=3.0, pool=2, pool_wait=5.0, browser=True, log_dir=tmp_path)
     with capsys.disabled():
         print("\n" + res.summary())
     assert not res.errors, res.errors
     assert res.cold_first_render_s > 0 and res.warm_first_render_s > 0
     assert len(res.first_render_s) == 2
     assert len(res.redraw_s) >= 2 and all(t > 0 for t in res.redraw_s)
+    assert res.browser_first_render_s > 0 and len(res.browser_redraw_s) == len(loadtest.BROWSER_PLAN)
+    assert len(list(tmp_path.glob("voila_panel_*.png"))) == 3            # the browser's screenshot of each panel
     assert res.memory and all(rss > 50 for _, rss, _ in res.memory)
+    assert max(k for *_, k in res.memory) >= 2                           # the pool's kernels were counted
     assert res.server_gone
     assert not psutil.pid_exists(res.server_pid) or psutil.Process(res.server_pid).status() == psutil.STATUS_ZOMBIE
 
 
-def test_student_reads_the_servers_binary_and_text_frames():
-    """Messages framed as jupyter_server frames them (its own serializer): an Image update with a PNG buffer marks
-    the redraw, a 'redraw failed' status and a kernel error are recorded as errors."""
+def test_student_reads_the_servers_v1_frames():
+    """Messages framed as jupyter_server frames them for the page (its own v1 serializer): the control comm's
+    update_states gives every model (a PNG buffer at an Image's value marks it drawn), an Image update with a
+    PNG buffer marks the redraw, a 'redraw failed' status and a kernel error are recorded as errors."""
     import asyncio
     import json
     import random
 
-    from jupyter_server.services.kernels.connection.base import serialize_binary_message
+    from jupyter_server.services.kernels.connection.base import serialize_msg_to_ws_v1
 
     res = loadtest.LoadResult(1, 1.0, 1.0, 1, "", "")
     s = loadtest.Student("http://127.0.0.1:1", "t", res, random.Random(0))
 
-    def msg(kind, content, buffers=()):
-        return {"header": {"msg_type": kind}, "parent_header": {}, "metadata": {}, "content": content,
-                "channel": "iopub", "buffers": list(buffers)}
+    def frame(kind, content, buffers=()):
+        msg = {"header": {"msg_type": kind}, "parent_header": {}, "metadata": {}, "content": content}
+        parts = [json.dumps(msg[k]).encode() for k in ("header", "parent_header", "metadata", "content")]
+        return serialize_msg_to_ws_v1(parts + list(buffers), "iopub")
 
     async def go():
+        s.loaded = asyncio.Event()
+        s.handle(frame("comm_msg", {"comm_id": "ctl", "data": {
+            "method": "update_states", "buffer_paths": [["img", "state", "value"]],
+            "states": {"img": {"model_name": "ImageModel", "state": {"format": "png"}},
+                       "sl": {"model_name": "FloatSliderModel", "state": {"value": 1.0, "min": 0.0}}}}}, [b"\x89PNG"]))
+        assert s.loaded.is_set() and s.states["img"]["has_value"] and s.states["img"]["_model_name"] == "ImageModel"
+        assert s.states["sl"]["value"] == 1.0
         s.image_events["img"] = asyncio.Event()
-        s.handle(serialize_binary_message(msg("comm_msg", {"comm_id": "img", "data": {
-            "method": "update", "state": {}, "buffer_paths": [["value"]]}}, [b"\x89PNG..."])))
-        assert s.image_events["img"].is_set() and s.states["img"]["has_value"]
-        s.handle(json.dumps(msg("comm_msg", {"comm_id": "st", "data": {
-            "method": "update", "state": {"value": "<pre>redraw failed:\nValueError</pre>"}}})))
-        s.handle(json.dumps(msg("error", {"ename": "ValueError", "evalue": "bad"})))
+        s.handle(frame("comm_msg", {"comm_id": "img", "data": {
+            "method": "update", "state": {}, "buffer_paths": [["value"]]}}, [b"\x89PNG..."]))
+        assert s.image_events["img"].is_set()
+        s.handle(frame("comm_msg", {"comm_id": "st", "data": {
+            "method": "update", "state": {"value": "<pre>redraw failed:\nValueError</pre>"}}}))
+        s.handle(frame("error", {"ename": "ValueError", "evalue": "bad"}))
     asyncio.run(go())
     assert len(res.errors) == 2 and "redraw failed" in res.errors[0] and "ValueError" in res.errors[1]
+
+
+def test_student_frames_are_what_the_server_reads():
+    """A student's message, read back by jupyter_server's own v1 deserializer, is a shell message whose header
+    names its type and session (the legacy framing froze Voila 0.5's websocket handler: tools/loadtest.py)."""
+    import json
+    import random
+
+    from jupyter_server.services.kernels.connection.base import deserialize_msg_from_ws_v1
+
+    s = loadtest.Student("http://127.0.0.1:1", "t", loadtest.LoadResult(1, 1.0, 1.0, 1, "", ""), random.Random(0))
+    channel, parts = deserialize_msg_from_ws_v1(s.message("comm_msg", {"comm_id": "c", "data": {"method": "update"}}))
+    header, content = json.loads(parts[0]), json.loads(parts[3])
+    assert channel == "shell" and header["msg_type"] == "comm_msg" and header["session"] == s.session
+    assert content["data"]["method"] == "update"

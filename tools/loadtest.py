@@ -89,6 +89,8 @@ class LoadResult:
     memory: list = field(default_factory=list)             # (t_s, rss_MB, n_kernels)
     server_pid: int = 0
     server_gone: bool = False
+    browser_first_render_s: float = float("nan")   # headless Chromium on a pool kernel (browser=True)
+    browser_redraw_s: list = field(default_factory=list)
 
     @staticmethod
     def quantile(values, q: float) -> float:
@@ -111,6 +113,9 @@ class LoadResult:
             f"p95 {q(self.first_render_s, .95):.2f} s, max {max(self.first_render_s, default=float('nan')):.2f} s",
             f"redraws: {len(self.redraw_s)}; p50 {q(self.redraw_s, .5):.3f} s, p95 {q(self.redraw_s, .95):.3f} s, "
             f"max {max(self.redraw_s, default=float('nan')):.3f} s",
+            (f"browser (headless Chromium, one page on a pool kernel): first panels {self.browser_first_render_s:.2f} s, "
+             f"redraws {', '.join(f'{t:.3f}' for t in self.browser_redraw_s) or 'none'} s"
+             if self.browser_first_render_s == self.browser_first_render_s else "browser: not run"),
             f"errors: {len(self.errors)}" + ("" if not self.errors else " -- " + "; ".join(self.errors[:5])),
             f"server RSS (Voila + kernels): start {rss[0] if rss else float('nan'):.0f} MB, "
             f"peak {max(rss, default=float('nan')):.0f} MB, end {rss[-1] if rss else float('nan'):.0f} MB; "
@@ -140,28 +145,61 @@ def load() -> str:
 
 
 # --- one student: the widget protocol over Voila's kernel websocket ------------------------------------------
+#: The kernel websocket protocol the page's JupyterLab services speak (jupyter_server's "v1" binary framing).
+#: It is not optional: Voila 0.5's kernel websocket handler reads the header of every *binary* frame it sends as
+#: a v1 frame; a client on the legacy protocol (no subprotocol) receives its first binary message -- a widget
+#: state with a PNG buffer -- in the legacy layout, whose first 8 bytes read as little-endian give an offset
+#: count of ~1e17, and the server's event loop never leaves that loop (every page and kernel of the server
+#: frozen, its memory growing by ~100 MB/s).  That was why the load test of session 3 never completed.
+SUBPROTOCOL = "v1.kernel.websocket.jupyter.org"
+#: ipywidgets' widget control comm (ipywidgets >= 8): one ``request_states`` returns every model's state at once,
+#: as the page's widget manager asks for it (``_loadFromKernel`` of @jupyter-widgets/base-manager).
+CONTROL_TARGET, CONTROL_VERSION = "jupyter.widget.control", "1.0.0"
+
+
+def encode(msg_type: str, content: dict, session: str, username: str, metadata: dict | None = None,
+           channel: str = "shell") -> bytes:
+    """A kernel message as a v1 websocket frame (jupyter_server's own serializer)."""
+    from jupyter_client.session import utcnow
+    from jupyter_server.services.kernels.connection.base import serialize_msg_to_ws_v1
+
+    msg = {"header": {"msg_id": uuid.uuid4().hex, "username": username, "session": session, "msg_type": msg_type,
+                      "version": "5.3", "date": utcnow().isoformat()},
+           "parent_header": {}, "metadata": metadata or {}, "content": content}
+    return serialize_msg_to_ws_v1(msg, channel, pack=lambda part: json.dumps(part).encode())
+
+
+def decode(raw) -> tuple:
+    """(channel, header, content, buffers) of a frame the server sent (v1 binary; JSON text tolerated)."""
+    from jupyter_server.services.kernels.connection.base import deserialize_msg_from_ws_v1
+
+    if isinstance(raw, str):
+        msg = json.loads(raw)
+        return msg.get("channel"), msg.get("header", {}), msg.get("content", {}), msg.get("buffers", [])
+    channel, parts = deserialize_msg_from_ws_v1(raw)
+    return channel, json.loads(parts[0]), json.loads(parts[3]), list(parts[4:])
+
+
 class Student:
     """A page of the dashboard as its widget manager sees it (module docstring)."""
 
     def __init__(self, base: str, name: str, result: LoadResult, rng: random.Random):
         self.base, self.name, self.result, self.rng = base, name, result, rng
         self.session = uuid.uuid4().hex
-        self.states, self.pending = {}, {}
+        self.states = {}                   # model id -> state (plus has_value once a value buffer arrived)
+        self.loaded = None                 # asyncio.Event: the control comm's update_states arrived
         self.image_of = {}                 # panel name -> Image model id
         self.sliders_of = {}               # panel name -> [slider model ids]
         self.image_events = {}             # image model id -> asyncio.Event set by a new value
         self.ws = self.kernel_id = None
         self.reader = None
+        self.cookies = {}
 
     def error(self, text: str) -> None:
         self.result.errors.append(f"{self.name}: {text}")
 
-    def message(self, msg_type: str, content: dict) -> str:
-        from jupyter_client.session import utcnow
-
-        return json.dumps({"header": {"msg_id": uuid.uuid4().hex, "username": self.name, "session": self.session,
-                                      "msg_type": msg_type, "version": "5.3", "date": utcnow().isoformat()},
-                           "parent_header": {}, "metadata": {}, "content": content, "buffers": [], "channel": "shell"})
+    def message(self, msg_type: str, content: dict, metadata: dict | None = None) -> bytes:
+        return encode(msg_type, content, self.session, self.name, metadata)
 
     async def open(self, timeout: float) -> float:
         """Request the page, connect to its kernel, receive every widget's state; returns the seconds taken."""
@@ -171,28 +209,36 @@ class Student:
         t0 = time.monotonic()
         resp = await AsyncHTTPClient().fetch(self.base + "/", request_timeout=timeout, raise_error=False)
         if resp.code != 200:
-            raise RuntimeError(f"GET / answered HTTP {resp.code}")
+            raise RuntimeError(f"GET / answered HTTP {resp.code}" + (f" ({resp.error})" if resp.error else ""))
         page = resp.body.decode()
+        for cookie in resp.headers.get_list("Set-Cookie"):   # the page's cookies: its user and _xsrf (to close)
+            name, _, value = cookie.split(";", 1)[0].partition("=")
+            self.cookies[name.strip()] = value.strip()
         found = re.search(r'"kernelId":\s*"([0-9a-f-]+)"', page)
         if not found:
             raise RuntimeError("no kernelId in the page")
         self.kernel_id = found.group(1)
         ws_url = self.base.replace("http", "ws", 1) + f"/api/kernels/{self.kernel_id}/channels?session_id={self.session}"
-        self.ws = await asyncio.wait_for(websocket_connect(ws_url, max_message_size=64 << 20), timeout)
+        left = max(1.0, timeout - (time.monotonic() - t0))
+        self.ws = await asyncio.wait_for(websocket_connect(ws_url, max_message_size=64 << 20,
+                                                          subprotocols=[SUBPROTOCOL]), left)
+        if self.ws.selected_subprotocol != SUBPROTOCOL:
+            raise RuntimeError(f"the server did not accept the websocket protocol {SUBPROTOCOL}")
+        self.loaded = asyncio.Event()
         self.reader = asyncio.ensure_future(self.read())
-        info = asyncio.get_running_loop().create_future()
-        self.pending["comm_info_reply"] = info
-        await self.ws.write_message(self.message("comm_info_request", {"target_name": "jupyter.widget"}))
-        comms = (await asyncio.wait_for(asyncio.shield(info), timeout))["comms"]
-        for cid in comms:
-            await self.ws.write_message(self.message("comm_msg", {"comm_id": cid, "data": {"method": "request_state"}}))
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline and (len(self.states) < len(comms) or not self.find_panels()):
-            if self.reader.done():
-                raise RuntimeError("the kernel connection ended before every widget state arrived")
-            await asyncio.sleep(0.05)
-        if len(self.states) < len(comms) or not self.find_panels():
-            raise TimeoutError(f"widget states incomplete after {timeout:.0f} s ({len(self.states)} of {len(comms)})")
+        control = uuid.uuid4().hex
+        await self.ws.write_message(self.message("comm_open", {"comm_id": control, "target_name": CONTROL_TARGET,
+                                                               "data": {}}, {"version": CONTROL_VERSION}), binary=True)
+        await self.ws.write_message(self.message("comm_msg", {"comm_id": control,
+                                                              "data": {"method": "request_states"}}), binary=True)
+        left = max(1.0, timeout - (time.monotonic() - t0))
+        try:
+            await asyncio.wait_for(self.loaded.wait(), left)
+        except asyncio.TimeoutError:
+            raise TimeoutError(f"no widget states from the kernel within {timeout:.0f} s of the request") from None
+        await self.ws.write_message(self.message("comm_close", {"comm_id": control, "data": {}}), binary=True)
+        if not self.find_panels():
+            raise RuntimeError(f"the widget states ({len(self.states)} models) hold no 3 panels with images")
         return time.monotonic() - t0
 
     def find_panels(self) -> bool:
@@ -233,27 +279,41 @@ class Student:
         except Exception as exc:                     # noqa: BLE001 - the connection failed
             self.error(f"websocket: {type(exc).__name__}: {exc}")
 
-    def handle(self, raw) -> None:
-        from jupyter_server.services.kernels.connection.base import deserialize_binary_message
+    def update(self, cid: str, state: dict, buffer_paths: list) -> None:
+        """Merge a model's new state; a buffer at ``value`` (an Image's PNG) marks ``has_value``."""
+        state = dict(state)
+        if any((p[0] if isinstance(p, list) else p) == "value" for p in buffer_paths) or "value" in state:
+            state["has_value"] = True
+        self.states.setdefault(cid, {}).update(state)
+        text = state.get("value") if isinstance(state.get("value"), str) else ""
+        if "redraw failed" in text:
+            self.error("a panel says 'redraw failed': " + re.sub("<[^>]+>", "", text)[:300])
 
-        msg = deserialize_binary_message(raw) if isinstance(raw, bytes) else json.loads(raw)
-        kind = msg.get("header", {}).get("msg_type") or msg.get("msg_type")
-        content = msg.get("content", {})
-        fut = self.pending.pop(kind, None)
-        if fut is not None and not fut.done():
-            fut.set_result(content)
+    def handle(self, raw) -> None:
+        channel, header, content, buffers = decode(raw)
+        kind = header.get("msg_type")
         if kind == "comm_msg":
             data, cid = content.get("data", {}), content.get("comm_id")
-            state = dict(data.get("state", {}))
-            paths = [p[0] if isinstance(p, list) else p for p in data.get("buffer_paths", [])]
-            if "value" in paths or "value" in state:
-                state["has_value"] = True
-            self.states.setdefault(cid, {}).update(state)
-            if cid in self.image_events and data.get("method") == "update" and "value" in paths:
-                self.image_events[cid].set()
-            text = state.get("value") if isinstance(state.get("value"), str) else ""
-            if "redraw failed" in text:
-                self.error("a panel says 'redraw failed': " + re.sub("<[^>]+>", "", text)[:300])
+            method = data.get("method")
+            if method == "update_states":                    # the control comm's answer: every model at once
+                paths = {}                                   # [model id, "state", key, ...] per buffer
+                for path in data.get("buffer_paths", []):
+                    if len(path) >= 3 and path[1] == "state":
+                        paths.setdefault(path[0], []).append(path[2:])
+                for mid, model in data.get("states", {}).items():
+                    self.update(mid, dict(model.get("state", {}), _model_name=model.get("model_name")),
+                                paths.get(mid, []))
+                if self.loaded is not None:
+                    self.loaded.set()
+            elif method in ("update", "echo_update"):
+                paths = data.get("buffer_paths", [])
+                self.update(cid, data.get("state", {}), paths)
+                if cid in self.image_events and method == "update" and \
+                        any((p[0] if isinstance(p, list) else p) == "value" for p in paths):
+                    self.image_events[cid].set()
+        elif kind == "comm_open":
+            data = content.get("data", {})
+            self.update(content.get("comm_id"), data.get("state", {}), data.get("buffer_paths", []))
         elif kind == "error":
             self.error(f"kernel error {content.get('ename')}: {content.get('evalue')}")
         elif kind == "stream" and content.get("name") == "stderr" and "Traceback" in content.get("text", ""):
@@ -284,7 +344,8 @@ class Student:
         event.clear()
         t0 = time.monotonic()
         await self.ws.write_message(self.message(
-            "comm_msg", {"comm_id": sid, "data": {"method": "update", "state": {"value": value}, "buffer_paths": []}}))
+            "comm_msg", {"comm_id": sid, "data": {"method": "update", "state": {"value": value}, "buffer_paths": []}}),
+            binary=True)
         self.states[sid]["value"] = value
         try:
             await asyncio.wait_for(event.wait(), REDRAW_TIMEOUT)
@@ -300,9 +361,17 @@ class Student:
             self.reader.cancel()
         if self.ws is not None:
             self.ws.close()
-        if self.kernel_id:                        # what the page does on 'beforeunload'
-            await AsyncHTTPClient().fetch(self.base + f"/voila/api/shutdown/{self.kernel_id}", method="POST", body="",
-                                          request_timeout=30, raise_error=False)
+        if self.kernel_id:       # what the page does on 'beforeunload': a form POST with its cookies and _xsrf
+            from urllib.parse import urlencode
+
+            resp = await AsyncHTTPClient().fetch(
+                self.base + f"/voila/api/shutdown/{self.kernel_id}", method="POST",
+                body=urlencode({"_xsrf": self.cookies.get("_xsrf", "")}),
+                headers={"Cookie": "; ".join(f"{k}={v}" for k, v in self.cookies.items()),
+                         "Content-Type": "application/x-www-form-urlencoded"},
+                request_timeout=30, raise_error=False)
+            if resp.code not in (200, 204):
+                self.error(f"closing its kernel: HTTP {resp.code} from /voila/api/shutdown")
 
 
 async def visit(base: str, name: str, result: LoadResult, rng, timeout: float, stop_at: float | None,
@@ -327,6 +396,37 @@ async def visit(base: str, name: str, result: LoadResult, rng, timeout: float, s
             await s.close()
         except Exception as exc:                 # noqa: BLE001
             s.error(f"close: {exc}")
+
+
+#: What the browser visit moves: one control of the first two panels, one grid step from the default.
+BROWSER_PLAN = [(0, "prestress %", [90]), (1, "settl. m", [0.066])]
+
+
+def browser_visit(port: int, result: LoadResult, out: Path | None = None, timeout_s: float = 300.0) -> None:
+    """Open the served dashboard in headless Chromium (``tools/browser_panels.py``), wait for the three panel
+    images, move :data:`BROWSER_PLAN`; the page's first render, redraws and errors go into `result`.
+
+    The truth the websocket students stand in for: a real page, its own widget manager and JavaScript.  The
+    page is closed without ``beforeunload`` (its kernel stays until the server stops or culls it)."""
+    from playwright.sync_api import sync_playwright
+
+    with tempfile.TemporaryDirectory(prefix="bvi-loadtest-browser-") as tmp:
+        out = Path(out or tmp)
+        out.mkdir(parents=True, exist_ok=True)
+        with sync_playwright() as p:
+            browser = p.chromium.launch(executable_path=browser_panels.CHROMIUM,
+                                        args=["--no-sandbox", "--disable-dev-shm-usage"])
+            try:
+                m = browser_panels.measure_voila(browser, port, out, plan=BROWSER_PLAN, timeout_s=timeout_s)
+            except Exception as exc:                       # noqa: BLE001 - counted and reported
+                result.errors.append(f"browser: {type(exc).__name__}: {str(exc)[:300]}")
+                return
+            finally:
+                browser.close()
+    result.browser_first_render_s = m.first_render_s
+    result.browser_redraw_s = [ms / 1e3 for *_, ms, changed in m.rows if changed]
+    result.errors += [f"browser: {e}" for e in m.errors]
+    result.errors += [f"browser: no redraw of panel {p} after {label} = {v}" for p, label, v, _, ok in m.rows if not ok]
 
 
 async def sample_memory(pid: int, result: LoadResult, t0: float, stop: asyncio.Event, seen: set,
@@ -359,7 +459,7 @@ async def sample_memory(pid: int, result: LoadResult, t0: float, stop: asyncio.E
 
 
 async def drive(base: str, pid: int, result: LoadResult, ramp: float, seed: int, startup_timeout: float,
-                pool_wait: float, seen: set):
+                pool_wait: float, seen: set, browser: bool = False, browser_out=None):
     from tornado.httpclient import AsyncHTTPClient
 
     AsyncHTTPClient.configure(None, max_clients=MAX_STUDENTS + 4)
@@ -372,6 +472,10 @@ async def drive(base: str, pid: int, result: LoadResult, ramp: float, seed: int,
         await asyncio.sleep(pool_wait)           # the pool refills behind the warm-up visit
         result.warm_first_render_s = await visit(base, "second visit", result, random.Random(seed - 2),
                                                  startup_timeout, None, 1.0)
+        if browser:
+            await asyncio.sleep(pool_wait)
+            port = int(base.rsplit(":", 1)[1])
+            await asyncio.to_thread(browser_visit, port, result, browser_out, startup_timeout)
         if not result.students:
             return
         await asyncio.sleep(pool_wait)
@@ -396,7 +500,7 @@ async def _later(delay: float, coro):
 
 def run(students: int = 20, duration: float = 120.0, interval: float = 3.0, ramp: float | None = None,
         pool: int | None = None, seed: int = 2026, startup_timeout: float = 600.0, pool_wait: float = 20.0,
-        log_dir=None) -> LoadResult:
+        log_dir=None, browser: bool = False) -> LoadResult:
     """Serve the dashboard, drive it with `students` protocol clients, stop the server (module docstring).
 
     Parameters
@@ -415,6 +519,10 @@ def run(students: int = 20, duration: float = 120.0, interval: float = 3.0, ramp
         Longest wait for a page (the cold start included).
     pool_wait : float
         Pause after each warm-up visit, for the pool to refill.
+    log_dir : path, optional
+        Keep Voila's log (``voila.log``) and the browser's screenshots there (default: discarded).
+    browser : bool
+        After the two warm-up visits, also open the dashboard in headless Chromium (:func:`browser_visit`).
     """
     from bvi_lib.infra.checks import check_int, check_real
     from bvi_lib.app.serve import voila_command
@@ -437,17 +545,32 @@ def run(students: int = 20, duration: float = 120.0, interval: float = 3.0, ramp
         try:
             with browser_panels.server(voila_command(port, pool=pool), port, env, log, cwd=work) as proc:
                 result.server_pid = proc.pid
-                deadline = startup_timeout * 2 + 2 * pool_wait + duration + ramp + 180.0
+                deadline = startup_timeout * (3 if browser else 2) + 3 * pool_wait + duration + ramp + 180.0
                 try:
                     asyncio.run(asyncio.wait_for(drive(f"http://127.0.0.1:{port}", proc.pid, result, ramp, seed,
-                                                       startup_timeout, pool_wait, seen), deadline))
+                                                       startup_timeout, pool_wait, seen, browser, log_dir),
+                                                 deadline))
                 except asyncio.TimeoutError:
                     result.errors.append(f"the run passed its deadline of {deadline:.0f} s and was stopped")
+                except KeyboardInterrupt as exc:         # Ctrl-C, or SIGTERM (main): report what was measured
+                    result.errors.append(f"interrupted ({exc or 'Ctrl-C'}); the server was stopped")
+                finally:
+                    seen.update(_descendants(proc.pid))      # kernels started since the last memory sample
         finally:
             if proc is not None:
                 result.server_gone = _gone(proc.pid, seen, result.errors)
             result.load_after = load()
     return result
+
+
+def _descendants(pid: int) -> list:
+    """The psutil processes below `pid` (Voila's kernels), [] once it is gone."""
+    import psutil
+
+    try:
+        return psutil.Process(pid).children(recursive=True)
+    except psutil.NoSuchProcess:
+        return []
 
 
 def _gone(pid: int, kernels: set, errors: list, wait: float = 20.0) -> bool:
@@ -492,9 +615,13 @@ def main(argv=None) -> int:
     ap.add_argument("--pool", type=int, default=None, help="preheated kernels (default: voila.json)")
     ap.add_argument("--seed", type=int, default=2026, help="seed of the students' choices and pauses")
     ap.add_argument("--json", default=None, help="also write the measurements to this file")
+    ap.add_argument("--browser", action="store_true",
+                    help="also open the dashboard in headless Chromium after the warm-up (the page's own widget manager)")
+    ap.add_argument("--log-dir", default=None, help="keep Voila's log and the browser's screenshots here")
     args = ap.parse_args(argv)
     signal.signal(signal.SIGTERM, _interrupt)     # `timeout`, `kill`: stop the server and kernels as Ctrl-C does
-    res = run(args.students, args.duration, args.interval, args.ramp, args.pool, args.seed)
+    res = run(args.students, args.duration, args.interval, args.ramp, args.pool, args.seed, log_dir=args.log_dir,
+              browser=args.browser)
     print(res.summary())
     if args.json:
         Path(args.json).write_text(json.dumps(asdict(res), indent=1))
