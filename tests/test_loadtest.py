@@ -52,7 +52,7 @@ def test_loadtest_small_reports_numbers_and_stops_its_server(capsys, tmp_path):
     images (websocket students: the control comm's states; the browser: three <img> in the page), every move
     redraws, the tool reports first renders, redraw times and memory samples, and afterwards the server and all
     its kernels are gone.  No timing is asserted (a shared machine): the numbers are printed."""
-    res = loadtest.run(students=2, duration=20.0, interval=3.0, pool=2, pool_wait=5.0, browser=True, log_dir=tmp_path)
+    res = loadtest.run(students=2, duration=20.0, interval=3.0, pool=2, pool_wait=10.0, browser=True, log_dir=tmp_path)
     with capsys.disabled():
         print("\n" + res.summary())
     assert not res.errors, res.errors

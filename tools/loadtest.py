@@ -2,6 +2,7 @@
 
     python3 tools/loadtest.py                           # 20 students, 2 minutes, a move every ~3 s each
     python3 tools/loadtest.py --students 5 --duration 30 --json /tmp/load.json
+    python3 tools/loadtest.py --students 0 --browser    # first renders only, and one Chromium page
 
 What it does
 ------------
@@ -13,12 +14,12 @@ What it does
   whether it is gone;
 - one warm-up visit (the server's first: it waits for the pool's first
   kernel), then a second visit after the pool refilled: the "cold" and
-  "warm" first render;
+  "warm" first render; with ``--browser`` then a headless Chromium page;
 - then N students arrive, spread over the first ``ramp`` seconds; each opens
   the page, connects to its kernel and, every ``interval`` seconds (+-50 %,
   seeded), sets a random slider of a random panel to a random value of its
-  grid; until ``duration`` is over.  Each student then closes its kernel
-  (as a closed browser tab does);
+  grid, for ``duration`` seconds from the moment its panels are shown.  Each
+  student then closes its kernel (as a closed browser tab does);
 - measures per move the *redraw time*: from sending the new value to
   receiving the panel's new image; per visit the *first render*: from the
   page request until every panel image is received; the server's memory
@@ -29,18 +30,30 @@ What it does
 Why websocket clients rather than browsers
 -------------------------------------------
 A student is a Jupyter kernel-protocol client speaking to Voilà's websocket
-exactly what the page's widget manager sends (``comm_info_request``,
-``request_state``, ``update`` of a slider's ``value``) and receiving what it
-receives (the ``Image`` model's new PNG).  Twenty headless Chromium pages
-would need several GB and most of the 2 cores for layout and JavaScript,
-loading the machine with the *clients* and measuring them; a protocol client
-costs a few ms of CPU per move, so what is measured is the server.  What it
-leaves out -- the browser decoding and showing a PNG (a few ms) -- is measured
-by ``tools/browser_panels.py`` in Chromium.
+exactly what the page's JupyterLab services and widget manager send: the v1
+websocket framing (:data:`SUBPROTOCOL`; Voilà 0.5 freezes on the legacy one,
+see there), the widget control comm's ``request_states`` (ipywidgets 8's
+``_loadFromKernel``: every model's state in one message), an ``update`` of a
+slider's ``value``; and it receives what the page receives (the ``Image``
+model's new PNG).  Twenty headless Chromium pages would need several GB and
+most of the 2 cores for layout and JavaScript, loading the machine with the
+*clients* and measuring them; a protocol client costs a few ms of CPU per
+move, so what is measured is the server.  What it leaves out -- the browser
+decoding and showing a PNG (a few ms) -- is what ``--browser`` checks: one
+headless Chromium page (``tools/browser_panels.py``) opens the served
+dashboard after the warm-up, waits for its three panel images and moves two
+controls, so a real page is the check that the students' protocol is the
+page's.
 
-Bounded: at most 60 students and 900 s; every wait has a timeout, and the
-whole run a deadline (startup + duration + 180 s).  Timings are printed,
-never asserted here.
+Bounded: at most 60 students and 900 s of moves each; every wait has a
+timeout (a page: ``startup_timeout``, a redraw: 60 s), and the whole run a
+deadline (three or four page timeouts + the pool waits + ramp + duration +
+180 s), after which it stops; the server is stopped by its pid on any exit
+(Ctrl-C and SIGTERM included) and kernels it leaves are stopped by theirs.
+Memory is reported, not capped: Voilà's RSS plus every kernel's (about 0.5 GB
+each), sampled every 2 s; what bounds it is ``voila.json``
+(:mod:`bvi_lib.app.serve`: the pool plus one kernel per open page).  Timings
+are printed, never asserted here.
 """
 from __future__ import annotations
 
@@ -89,6 +102,7 @@ class LoadResult:
     memory: list = field(default_factory=list)             # (t_s, rss_MB, n_kernels)
     server_pid: int = 0
     server_gone: bool = False
+    students_start_s: float = float("nan")         # time of the first student, on the memory samples' clock
     browser_first_render_s: float = float("nan")   # headless Chromium on a pool kernel (browser=True)
     browser_redraw_s: list = field(default_factory=list)
 
@@ -103,6 +117,7 @@ class LoadResult:
     def summary(self) -> str:
         rss = [m[1] for m in self.memory]
         kern = [m[2] for m in self.memory]
+        at_start = [m for m in self.memory if m[0] >= self.students_start_s][:1]
         q = self.quantile
         lines = [
             f"machine: {self.machine}; load before: {self.load_before}; after: {self.load_after}",
@@ -118,8 +133,9 @@ class LoadResult:
              if self.browser_first_render_s == self.browser_first_render_s else "browser: not run"),
             f"errors: {len(self.errors)}" + ("" if not self.errors else " -- " + "; ".join(self.errors[:5])),
             f"server RSS (Voila + kernels): start {rss[0] if rss else float('nan'):.0f} MB, "
-            f"peak {max(rss, default=float('nan')):.0f} MB, end {rss[-1] if rss else float('nan'):.0f} MB; "
-            f"kernels peak {max(kern, default=0)}",
+            + (f"students' arrival {at_start[0][1]:.0f} MB ({at_start[0][2]} kernels), " if at_start else "")
+            + f"peak {max(rss, default=float('nan')):.0f} MB, end {rss[-1] if rss else float('nan'):.0f} MB "
+            f"({kern[-1] if kern else 0} kernels); kernels peak {max(kern, default=0)}",
             f"server pid {self.server_pid} gone after the run: {self.server_gone}",
         ]
         return "\n".join(lines)
@@ -374,12 +390,14 @@ class Student:
                 self.error(f"closing its kernel: HTTP {resp.code} from /voila/api/shutdown")
 
 
-async def visit(base: str, name: str, result: LoadResult, rng, timeout: float, stop_at: float | None,
+async def visit(base: str, name: str, result: LoadResult, rng, timeout: float, duration: float | None,
                 interval: float) -> float:
-    """One student's session; returns the first-render time (nan on failure)."""
+    """One student's session: open the page, then move controls for `duration` s from the moment its panels are
+    shown (None: no moves), then close; returns the first-render time (nan on failure)."""
     s = Student(base, name, result, rng)
     try:
         first = await s.open(timeout)
+        stop_at = None if duration is None else time.monotonic() + duration
         while stop_at is not None and time.monotonic() < stop_at:
             await asyncio.sleep(min(max(0.0, stop_at - time.monotonic()), interval * rng.uniform(0.5, 1.5)))
             if time.monotonic() >= stop_at:
@@ -431,27 +449,30 @@ def browser_visit(port: int, result: LoadResult, out: Path | None = None, timeou
 
 async def sample_memory(pid: int, result: LoadResult, t0: float, stop: asyncio.Event, seen: set,
                         every: float = 2.0):
-    """Every `every` s: RSS of the server and its descendants (kernels); each process seen is added to `seen`."""
+    """Every `every` s, and once more when `stop` is set: RSS of the server and its descendants (kernels),
+    summed; each process seen is added to `seen`.  A kernel that exits meanwhile is skipped, not fatal."""
     import psutil
 
     try:
         root = psutil.Process(pid)
     except psutil.NoSuchProcess:
         return
-    while not stop.is_set():
+    while True:
         try:
             procs = [root] + root.children(recursive=True)
-            seen.update(procs[1:])
-            rss = 0
-            for p in procs:
-                try:
-                    rss += p.memory_info().rss
-                except psutil.NoSuchProcess:
-                    pass
-            kernels = sum(1 for p in procs[1:] if "ipykernel" in " ".join(p.cmdline()))
-        except psutil.NoSuchProcess:
+        except psutil.NoSuchProcess:                 # the server is gone
             return
-        result.memory.append((round(time.monotonic() - t0, 1), rss / 2**20, kernels))
+        seen.update(procs[1:])
+        rss = kernels = 0
+        for k, p in enumerate(procs):
+            try:
+                rss += p.memory_info().rss
+                kernels += k > 0 and "ipykernel" in " ".join(p.cmdline())
+            except psutil.NoSuchProcess:
+                pass
+        result.memory.append((round(time.monotonic() - t0, 1), rss / 2**20, int(kernels)))
+        if stop.is_set():
+            return
         try:
             await asyncio.wait_for(stop.wait(), every)
         except asyncio.TimeoutError:
@@ -464,7 +485,8 @@ async def drive(base: str, pid: int, result: LoadResult, ramp: float, seed: int,
 
     AsyncHTTPClient.configure(None, max_clients=MAX_STUDENTS + 4)
     stop = asyncio.Event()
-    sampler = asyncio.ensure_future(sample_memory(pid, result, time.monotonic(), stop, seen))
+    t0 = time.monotonic()
+    sampler = asyncio.ensure_future(sample_memory(pid, result, t0, stop, seen))
     rng = random.Random(seed)
     try:
         result.cold_first_render_s = await visit(base, "warm-up", result, random.Random(seed - 1), startup_timeout,
@@ -479,13 +501,13 @@ async def drive(base: str, pid: int, result: LoadResult, ramp: float, seed: int,
         if not result.students:
             return
         await asyncio.sleep(pool_wait)
-        stop_at = time.monotonic() + result.duration_s
+        result.students_start_s = round(time.monotonic() - t0, 1)
         tasks = []
         for k in range(result.students):
             delay = ramp * k / max(1, result.students)
             tasks.append(asyncio.ensure_future(_later(delay, visit(base, f"student {k + 1}", result,
                                                                    random.Random(rng.random()), startup_timeout,
-                                                                   stop_at, result.interval_s))))
+                                                                   result.duration_s, result.interval_s))))
         firsts = await asyncio.gather(*tasks)
         result.first_render_s = [f for f in firsts if f == f]
     finally:
@@ -508,7 +530,7 @@ def run(students: int = 20, duration: float = 120.0, interval: float = 3.0, ramp
     students : int
         0-60 simulated students (0: only the two first renders, cold and after the warm-up).
     duration : float
-        Seconds the students move controls (1-900), after the warm-up.
+        Seconds each student moves controls (1-900), counted from its panels shown.
     interval : float
         Mean seconds between two moves of one student (+-50 %, seeded by `seed`).
     ramp : float, optional
@@ -545,7 +567,7 @@ def run(students: int = 20, duration: float = 120.0, interval: float = 3.0, ramp
         try:
             with browser_panels.server(voila_command(port, pool=pool), port, env, log, cwd=work) as proc:
                 result.server_pid = proc.pid
-                deadline = startup_timeout * (3 if browser else 2) + 3 * pool_wait + duration + ramp + 180.0
+                deadline = startup_timeout * (4 if browser else 3) + 3 * pool_wait + duration + ramp + 180.0
                 try:
                     asyncio.run(asyncio.wait_for(drive(f"http://127.0.0.1:{port}", proc.pid, result, ramp, seed,
                                                        startup_timeout, pool_wait, seen, browser, log_dir),
@@ -609,7 +631,7 @@ def _interrupt(signum, frame):
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--students", type=int, default=20, help=f"simulated students (1-{MAX_STUDENTS}, default 20)")
-    ap.add_argument("--duration", type=float, default=120.0, help="seconds of moves after the warm-up (default 120)")
+    ap.add_argument("--duration", type=float, default=120.0, help="seconds each student moves controls, from its panels shown (default 120)")
     ap.add_argument("--interval", type=float, default=3.0, help="mean seconds between moves of a student (default 3)")
     ap.add_argument("--ramp", type=float, default=None, help="students arrive over this many s (default duration/4)")
     ap.add_argument("--pool", type=int, default=None, help="preheated kernels (default: voila.json)")

@@ -498,24 +498,39 @@ def main() -> int:
     return 0
 
 
-def dashboard_section() -> None:
-    """First render of the served dashboard, cold and after one warm-up (module docstring)."""
+def dashboard_section(browser: bool | None = None) -> None:
+    """First render of the served dashboard, cold and after one warm-up (module docstring).
+
+    Parameters
+    ----------
+    browser : bool, optional
+        Also open the page in headless Chromium after the warm-up (default: when ``/usr/bin/chromium`` exists).
+    """
     import importlib.util
     from pathlib import Path
 
     tool = Path(__file__).resolve().parents[2] / "tools" / "loadtest.py"
-    _header("Dashboard first render (python3 -m bvi_lib serve: Voila, preheated kernels; request to every panel "
-            "image received)")
+    _header("Dashboard first render (python3 -m bvi_lib serve: Voila, pool of 2 preheated kernels; request to "
+            "every panel image received)")
     if not tool.is_file():
         print(f"  skipped: {tool} not found (a checkout of the repository has it)")
         return
     spec = importlib.util.spec_from_file_location("bvi_loadtest", tool)
     loadtest = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(loadtest)
-    res = loadtest.run(students=0, duration=1.0, pool=2)
-    print(f"  {'fresh server, first visit (cold)':<44} {res.cold_first_render_s:8.2f} s")
-    print(f"  {'second visit, pool refilled (warm)':<44} {res.warm_first_render_s:8.2f} s")
-    rss = max((m[1] for m in res.memory), default=float("nan"))
-    print(f"  {'server memory (Voila + 2 pool kernels), peak':<44} {rss:8.0f} MB"
-          + ("" if not res.errors else f"   errors: {'; '.join(res.errors[:3])}"))
+    if browser is None:
+        browser = Path(loadtest.browser_panels.CHROMIUM).exists()
+    res = loadtest.run(students=0, duration=1.0, pool=2, browser=browser)
+    print(f"  {'fresh server, first visit (cold)':<48} {res.cold_first_render_s:8.2f} s")
+    print(f"  {'second visit, after that warm-up (goal <= 3 s)':<48} {res.warm_first_render_s:8.2f} s")
+    if browser:
+        redraw = ", ".join(f"{t:.2f}" for t in res.browser_redraw_s) or "none"
+        print(f"  {'headless Chromium, then: three panels shown':<48} {res.browser_first_render_s:8.2f} s"
+              f"   (a move redrew in {redraw} s)")
+    rss = [m[1] for m in res.memory]
+    print(f"  {'server memory (Voila + kernels), start / peak':<48} {rss[0] if rss else float('nan'):8.0f} / "
+          f"{max(rss, default=float('nan')):.0f} MB")
+    print(f"  errors: {'; '.join(res.errors[:3]) if res.errors else 'none'}; server stopped: {res.server_gone}")
+    print(f"  load before / after: {res.load_before} / {res.load_after}")
+    print("  the class load test (20 students, 2 min): python3 tools/loadtest.py --students 20 --duration 120")
     print(f"  [{machine()}]")

@@ -16,10 +16,25 @@ a class arriving all at once faster than the pool refills waits for kernels.
 
 The settings are ``voila.json`` at the repository root (read by Voilà from its
 working folder, so ``python3 -m voila notebooks/dashboard.ipynb`` run there uses
-them too): preheating, the pool size, idle kernels culled after 2 h, and the
-interface bound to 127.0.0.1.  ``serve`` runs Voilà from the repository root
-with that file and replaces its own process by Voilà's (its pid is the
-server's; Ctrl-C stops it and its kernels).
+them too): preheating, the pool size, the interface bound to 127.0.0.1, and
+what bounds the memory (one kernel is ~0.5 GB of RSS):
+
+- a closed tab shuts its kernel: the page's ``beforeunload`` posts to
+  ``/voila/api/shutdown/<kernel id>``.  In Voilà 0.5.13 with jupyter_server 2
+  the page never receives an ``_xsrf`` cookie, so that post was refused (403)
+  and every closed tab left its kernel running; ``voila.json`` therefore sets
+  ``Voila.tornado_settings.disable_check_xsrf``.  What that opens: a page of
+  another site could post that shutdown, but only with a kernel id, a random
+  UUID it cannot know; the kernel websocket keeps its origin check;
+- a kernel whose page is gone without that post (a laptop put to sleep, a
+  crashed browser) is culled after 15 minutes idle and disconnected
+  (``MappingKernelManager.cull_idle_timeout`` 900 s, checked every 60 s;
+  connected kernels are never culled);
+- so the server holds the pool plus one kernel per open page.
+
+``serve`` runs Voilà from the repository root with that file and replaces its
+own process by Voilà's (its pid is the server's; Ctrl-C stops it and its
+kernels).  ``tools/loadtest.py`` measures it with simulated students.
 
     python3 -m bvi_lib serve                    # http://127.0.0.1:8866/, pool of 4
     python3 -m bvi_lib serve --pool 8 --port 8900
