@@ -117,3 +117,32 @@ def test_student_frames_are_what_the_server_reads():
     header, content = json.loads(parts[0]), json.loads(parts[3])
     assert channel == "shell" and header["msg_type"] == "comm_msg" and header["session"] == s.session
     assert content["data"]["method"] == "update"
+
+
+def test_bench_loads_the_tool_as_a_module():
+    """bench's dashboard section imports tools/loadtest.py by path: its dataclasses need the module registered
+    (an unregistered module failed with AttributeError before the section printed a number)."""
+    from bvi_lib.app import bench
+
+    tool = bench.load_tool()
+    assert tool is not None and tool.LoadResult(0, 1.0, 1.0, 2, "m", "l").summary().startswith("machine: m")
+
+
+def test_bench_dashboard_section_prints_every_figure(monkeypatch, capsys):
+    """The section prints the cold, warm and browser first renders, memory, errors and the loads of the run
+    (the tool's run replaced by one returning known numbers: the printing is checked, not the server)."""
+    from bvi_lib.app import bench
+
+    tool = bench.load_tool()
+    res = tool.LoadResult(0, 1.0, 1.0, 2, "cpu", "load average 1.00 2.00 3.00", load_after="load average 4.00 5.00 6.00",
+                          cold_first_render_s=12.34, warm_first_render_s=0.56, memory=[(0.0, 90.0, 0), (2.0, 1234.0, 2)],
+                          browser_first_render_s=1.78, browser_redraw_s=[0.25], server_gone=True)
+    seen = {}
+    monkeypatch.setattr(tool, "run", lambda **kw: seen.update(kw) or res)
+    monkeypatch.setattr(bench, "load_tool", lambda: tool)
+    bench.dashboard_section(browser=True)
+    out = capsys.readouterr().out
+    assert seen["students"] == 0 and seen["browser"] is True
+    for text in ("12.34 s", "0.56 s", "1.78 s", "0.25", "90 / 1234 MB", "errors: none", "load average 1.00 2.00 3.00",
+                 "load average 4.00 5.00 6.00", "--students 20", "cores"):
+        assert text in out, (text, out)

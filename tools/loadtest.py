@@ -165,8 +165,8 @@ def load() -> str:
 #: It is not optional: Voila 0.5's kernel websocket handler reads the header of every *binary* frame it sends as
 #: a v1 frame; a client on the legacy protocol (no subprotocol) receives its first binary message -- a widget
 #: state with a PNG buffer -- in the legacy layout, whose first 8 bytes read as little-endian give an offset
-#: count of ~1e17, and the server's event loop never leaves that loop (every page and kernel of the server
-#: frozen, its memory growing by ~100 MB/s).  That was why the load test of session 3 never completed.
+#: count of 8.6e17 (one PNG buffer), and the server's event loop never leaves that loop (every page and kernel of the server
+#: frozen; its RSS grew from 0.38 to 1.5 GB in 5 minutes).  That was why the earlier load test never completed.
 SUBPROTOCOL = "v1.kernel.websocket.jupyter.org"
 #: ipywidgets' widget control comm (ipywidgets >= 8): one ``request_states`` returns every model's state at once,
 #: as the page's widget manager asks for it (``_loadFromKernel`` of @jupyter-widgets/base-manager).

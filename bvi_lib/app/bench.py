@@ -30,7 +30,11 @@ bvi_lib serve`` does (Voila, preheated kernels) and times the first render of
 the page -- request to every panel image received over the kernel's
 websocket -- on the fresh server (cold: it waits for the first preheated
 kernel) and on a second visit after the pool refilled (``tools/loadtest.py``
-with no students; the class load test is that tool with students).
+with no students; the class load test is that tool with students), then opens
+the page in headless Chromium (when ``/usr/bin/chromium`` exists): the first
+panels and one redraw as a real page shows them.  Alone::
+
+    python3 -c "from bvi_lib.app.bench import dashboard_section; dashboard_section()"
 """
 from __future__ import annotations
 
@@ -498,6 +502,21 @@ def main() -> int:
     return 0
 
 
+def load_tool():
+    """``tools/loadtest.py`` of this checkout as a module (None when the file is absent, as in a wheel)."""
+    import importlib.util
+    from pathlib import Path
+
+    tool = Path(__file__).resolve().parents[2] / "tools" / "loadtest.py"
+    if not tool.is_file():
+        return None
+    spec = importlib.util.spec_from_file_location("bvi_loadtest", tool)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module                # its dataclasses look their module up there
+    spec.loader.exec_module(module)
+    return module
+
+
 def dashboard_section(browser: bool | None = None) -> None:
     """First render of the served dashboard, cold and after one warm-up (module docstring).
 
@@ -506,18 +525,14 @@ def dashboard_section(browser: bool | None = None) -> None:
     browser : bool, optional
         Also open the page in headless Chromium after the warm-up (default: when ``/usr/bin/chromium`` exists).
     """
-    import importlib.util
     from pathlib import Path
 
-    tool = Path(__file__).resolve().parents[2] / "tools" / "loadtest.py"
     _header("Dashboard first render (python3 -m bvi_lib serve: Voila, pool of 2 preheated kernels; request to "
             "every panel image received)")
-    if not tool.is_file():
-        print(f"  skipped: {tool} not found (a checkout of the repository has it)")
+    loadtest = load_tool()
+    if loadtest is None:
+        print("  skipped: tools/loadtest.py not found (a checkout of the repository has it)")
         return
-    spec = importlib.util.spec_from_file_location("bvi_loadtest", tool)
-    loadtest = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(loadtest)
     if browser is None:
         browser = Path(loadtest.browser_panels.CHROMIUM).exists()
     res = loadtest.run(students=0, duration=1.0, pool=2, browser=browser)
