@@ -102,6 +102,7 @@ class LoadResult:
     memory: list = field(default_factory=list)             # (t_s, rss_MB, n_kernels)
     server_pid: int = 0
     server_gone: bool = False
+    seed: int = 0                                  # of the students' choices and pauses
     students_start_s: float = float("nan")         # time of the first student, on the memory samples' clock
     browser_first_render_s: float = float("nan")   # headless Chromium on a pool kernel (browser=True)
     browser_redraw_s: list = field(default_factory=list)
@@ -122,7 +123,7 @@ class LoadResult:
         lines = [
             f"machine: {self.machine}; load before: {self.load_before}; after: {self.load_after}",
             f"{self.students} students for {self.duration_s:g} s, a move every ~{self.interval_s:g} s each, "
-            f"pool of {self.pool if self.pool is not None else 'voila.json'} preheated kernels",
+            f"pool of {self.pool if self.pool is not None else 'voila.json'} preheated kernels, seed {self.seed}",
             f"first render: cold (server's first visit) {self.cold_first_render_s:.2f} s, after warm-up "
             f"{self.warm_first_render_s:.2f} s; students: p50 {q(self.first_render_s, .5):.2f} s, "
             f"p95 {q(self.first_render_s, .95):.2f} s, max {max(self.first_render_s, default=float('nan')):.2f} s",
@@ -553,7 +554,7 @@ def run(students: int = 20, duration: float = 120.0, interval: float = 3.0, ramp
     duration = check_real("duration", duration, 1.0, MAX_DURATION)
     interval = check_real("interval", interval, 0.2, 600.0)
     ramp = duration / 4 if ramp is None else check_real("ramp", ramp, 0.0, MAX_DURATION)
-    result = LoadResult(students, duration, interval, pool, machine(), load())
+    result = LoadResult(students, duration, interval, pool, machine(), load(), seed=seed)
     port = browser_panels.free_port()
     env = dict(os.environ, BVI_QUIET="1", PYTHONUNBUFFERED="1",
                PYTHONPATH=os.pathsep.join([str(ROOT)] + [p for p in [os.environ.get("PYTHONPATH")] if p]))
