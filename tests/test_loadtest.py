@@ -131,7 +131,7 @@ def test_bench_loads_the_tool_as_a_module():
 def test_bench_dashboard_section_prints_every_figure(monkeypatch, capsys):
     """The section prints the cold, warm and browser first renders, memory, errors and the loads of the run
     (the tool's run replaced by one returning known numbers: the printing is checked, not the server)."""
-    from bvi_lib.app import bench
+    from bvi_lib.app import bench, bench_app
 
     tool = bench.load_tool()
     res = tool.LoadResult(0, 1.0, 1.0, 2, "cpu", "load average 1.00 2.00 3.00", load_after="load average 4.00 5.00 6.00",
@@ -139,7 +139,7 @@ def test_bench_dashboard_section_prints_every_figure(monkeypatch, capsys):
                           browser_first_render_s=1.78, browser_redraw_s=[0.25], server_gone=True)
     seen = {}
     monkeypatch.setattr(tool, "run", lambda **kw: seen.update(kw) or res)
-    monkeypatch.setattr(bench, "load_tool", lambda: tool)
+    monkeypatch.setattr(bench_app, "load_tool", lambda: tool)        # where dashboard_section looks it up
     bench.dashboard_section(browser=True)
     out = capsys.readouterr().out
     assert seen["students"] == 0 and seen["browser"] is True

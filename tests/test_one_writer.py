@@ -40,7 +40,7 @@ ALLOWED = {
     ("infra/panels.py", "encode_png", "save"): "PIL writes into an in-memory BytesIO, not a file",
     ("app/report.py", "_append_item", "open"): "append of one JSON line to the items file that several notebook "
                                          "kernels share; one O_APPEND write is atomic, a rewrite would lose items",
-    ("app/bench.py", "cold_start_section", "copytree"): "a scratch copy of the package in a TemporaryDirectory",
+    ("app/bench_solver.py", "cold_start_section", "copytree"): "a scratch copy of the package in a TemporaryDirectory",
     ("present/webpages.py", "copy_assets", "copytree"): "MathJax copied into a temporary folder that is "
                                                         "then renamed into place (a folder-level atomic write)",
     ("present/webpages.py", "copy_assets", "rename"): "the folder-level rename of that temporary MathJax copy",

@@ -21,13 +21,13 @@ MAX_FUNCTION_LINES = 60
 #: Compiled kernels not recognised by their decorator: (module relative to bvi_lib/, qualified name) -> reason.
 KERNELS: dict = {}
 
-#: Modules that other helpers are splitting right now (session 4); the lead empties this list after
-#: merging their branches.  A listed module is exempt from both limits.  An entry that no longer
+#: Modules exempt from both limits, each with its reason.  An entry that no longer
 #: exceeds a limit fails test_allow_list_is_not_stale, so the list cannot silently excuse a module.
 BEING_SPLIT = {
-    "solve/newmark.py",                 # the kernels' named step functions (issue 23)
-    "studies/drive_by/posterior.py",    # drive_by_posterior, the identification modules
-    "app/bench.py",                     # its sections (the step and the posterior helpers edit it)
+    # the compiled kernels (634 lines, 2 kernels of ~158 lines): numba's disk cache keys a kernel on its own
+    # file only, so a step function moved to another file could change without the cached kernel noticing;
+    # named step functions (branch i26step) were bitwise equal but 1.4-3x slower, so not merged (issue 23)
+    "solve/newmark.py",
 }
 
 

@@ -76,6 +76,7 @@ from .tables import ProfileTables, profile_tables
 # the priors and the results are modules of their own; their names stay reachable from here
 from .priors import BridgePriors, SettlementPrior, camber_level, profile_coefficients, prior_states  # noqa: F401
 from .results import DriveByPosterior, SettlementPosterior, VehiclePosterior  # noqa: F401
+from .marginals import camber_marginal, density_on, settlement_marginal
 
 #: The prior's level grid (% of the practical prestress).
 LEVELS = np.arange(0.0, 140.0 + 1e-9, 1.0)
@@ -130,10 +131,10 @@ def drive_by_posterior(passes, tables: ProfileTables, bridge_of, reference: Brid
     w_state = w.sum(axis=(0, 2)).reshape(n_lv, n_d)
     per = n_d // len(maps)
     hyp = {name: float(w_state[:, i * per:(i + 1) * per].sum()) for i, name in enumerate(maps)}
-    prestress = Posterior(levels, _density(levels, w_state.sum(axis=1)), N)
-    camber = _camber_marginal(m["states"]["kappa"], w_state, levels, N)
+    prestress = Posterior(levels, density_on(levels, w_state.sum(axis=1)), N)
+    camber = camber_marginal(m["states"]["kappa"], w_state, levels, N)
     vehicle = VehiclePosterior(tables.cars, w.sum(axis=(0, 1)))
-    settle = _settlement_marginal(w, sup, post_s, settlement.max, settlement.p_none)
+    settle = settlement_marginal(w, sup, post_s, settlement.max, settlement.p_none)
     chi2, dof, pvalue = _fit_check(tables, m, L, post_s, sup, cols, settlement.max, N)
     settings = dict(tables.settings, hypothesis=hypothesis or list(maps), priors=repr(priors), settlement=repr(settlement),
                     noise_std=sigma, levels=[float(levels[0]), float(levels[-1]), int(levels.size)])
@@ -258,64 +259,6 @@ def _fit_check(tables, m: dict, L, post_s, sup, cols, S_max: float, N: int) -> t
 def _prior_nodes(tables: ProfileTables) -> tuple:
     cars = tables.cars
     return tuple(len({getattr(c, name) for c in cars}) for name in ("mv", "kv", "cv"))
-
-
-def _density(grid, mass) -> np.ndarray:
-    """Density on `grid` whose trapezoid weights carry `mass` (mass per node)."""
-    w = np.gradient(grid) if grid.size > 1 else np.ones(1)
-    dens = mass / w
-    return dens / np.trapezoid(dens, grid)
-
-
-def _camber_marginal(kappa, w_state, levels, n_passes, step: float = 0.5) -> Posterior:
-    """Camber-level density on a grid of `step` %.
-
-    Each draw's states form a curve kappa_d(level), increasing for the usual maps: its mass per
-    level is a density in kappa of ``w / (dlevel dkappa/dlevel)``, interpolated linearly onto the
-    grid and summed over the draws (smooth even when the posterior spans few grid levels).  A
-    draw whose curve is not increasing is assigned cloud-in-cell instead."""
-    hi = max(float(kappa.max()), 1.0)
-    grid = np.arange(0.0, hi + 2 * step, step)
-    dens = np.zeros(grid.size)
-    dl = np.gradient(levels)
-    for d in range(kappa.shape[1]):
-        k, w = kappa[:, d], w_state[:, d]
-        if not np.any(w > 0):
-            continue
-        dk = np.gradient(k, levels)
-        if np.all(np.diff(k) > 0) and np.all(dk > 0):
-            dens += np.interp(grid, k, w / (dl * dk), left=0.0, right=0.0)
-        else:
-            pos = np.clip(k / step, 0, grid.size - 1.000001)
-            i0 = np.floor(pos).astype(int)
-            frac = pos - i0
-            mass = np.zeros(grid.size)
-            np.add.at(mass, i0, w * (1 - frac))
-            np.add.at(mass, i0 + 1, w * frac)
-            dens += mass / step
-    return Posterior(grid, dens / np.trapezoid(dens, grid), n_passes)
-
-
-def _settlement_marginal(w, sup, post_s, S_max, p_none) -> SettlementPosterior:
-    grid = np.linspace(0.0, S_max, 201)
-    dens = {}
-    p_sup = {}
-    for i, k in enumerate(sup):
-        wk = w[i + 1]
-        p_sup[k] = float(wk.sum())
-        mu, sd = post_s[k]
-        sd = np.broadcast_to(sd, mu.shape)
-        top = np.argsort(wk.ravel())[-4000:]                   # the components that carry the mass
-        m_, s_, ww = mu.ravel()[top], sd.ravel()[top], wk.ravel()[top]
-        if p_sup[k] <= 0 or ww.sum() <= 0:
-            dens[k] = np.full(grid.size, 1.0 / (S_max * 1e3))
-            continue
-        z = (grid[None, :] - m_[:, None]) / s_[:, None]
-        norm = np.exp(log_ndtr_diff(-m_ / s_, (S_max - m_) / s_))
-        pdf = np.exp(-0.5 * z**2) / (np.sqrt(2 * np.pi) * s_[:, None] * np.maximum(norm[:, None], 1e-300))
-        d = (ww[:, None] * pdf).sum(axis=0)
-        dens[k] = d / np.trapezoid(d, grid * 1e3)
-    return SettlementPosterior(float(w[0].sum()) if p_none > 0 else 0.0, p_sup, grid * 1e3, dens)
 
 
 # --- convenience: tables and posterior in one call -----------------------------------------
