@@ -2,8 +2,6 @@
 and the error naming the points that failed (:class:`SweepError`).  Knows no physics."""
 from __future__ import annotations
 
-import pandas as pd
-
 
 class SweepError(RuntimeError):
     """Some points of a sweep failed twice; ``failures`` lists ``(params, error)``."""
@@ -70,6 +68,8 @@ class SweepResult(list):
             if callable(how):
                 return how(result)
             return result[how] if isinstance(result, dict) else getattr(result, how)
+
+        import pandas as pd              # imported when asked for: a sweep, a panel, a posterior need no pandas
 
         return pd.DataFrame([{**{n: row[n] for n in self.names},
                               **{col: get(row["result"], how) for col, how in fields.items()}} for row in self])
