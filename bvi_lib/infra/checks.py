@@ -266,3 +266,18 @@ def check_mapping(name: str, value, keys=(), min_size: int = 1):
     if len(value) < min_size:
         raise ValueError(f"{name} must hold at least {min_size} entr{'y' if min_size == 1 else 'ies'}, got none")
     return value
+
+
+def env_seconds(name: str, default: float) -> float:
+    """The environment variable `name` as a finite number of seconds > 0 (`default` when unset);
+    ValueError naming the variable and what it got otherwise."""
+    import os
+
+    raw = os.environ.get(name, str(default))
+    try:
+        t = float(raw)
+    except ValueError:
+        raise ValueError(f"{name} must be a number of seconds > 0, got {raw!r}") from None
+    if not 0 < t < float("inf"):
+        raise ValueError(f"{name} must be a finite number of seconds > 0, got {raw!r}")
+    return t

@@ -53,6 +53,7 @@ import sys
 import threading
 
 # the local workers' programs and environment; their public names stay importable from here
+from .checks import env_seconds
 from .local_workers import (WATCH_PARENT, WORKER_ENVIRON, local_cluster, subprocess_workers,  # noqa: F401
                             worker_environment)
 
@@ -104,14 +105,7 @@ def quiet() -> bool:
 
 def connect_timeout() -> float:
     """Seconds allowed for connecting to or starting a cluster (``BVI_DASK_TIMEOUT``, default 60)."""
-    raw = os.environ.get(TIMEOUT_ENV, "60")
-    try:
-        t = float(raw)
-    except ValueError:
-        raise ValueError(f"{TIMEOUT_ENV} must be a number of seconds > 0, got {raw!r}") from None
-    if not 0 < t < float("inf"):
-        raise ValueError(f"{TIMEOUT_ENV} must be a finite number of seconds > 0, got {raw!r}")
-    return t
+    return env_seconds(TIMEOUT_ENV, 60)
 
 
 def n_cores() -> int:

@@ -72,7 +72,6 @@ notebook ("model not found" when reopened).
 from __future__ import annotations
 
 import itertools
-import math
 import os
 import time
 import warnings
@@ -82,7 +81,8 @@ from tqdm.std import tqdm
 
 from . import cluster
 from .cache import key_string
-from .checks import check_bool, check_entropy, check_int, check_keywords, check_path, check_real, check_text
+from .checks import (check_bool, check_entropy, check_int, check_keywords, check_path, check_real, check_text,
+                     env_seconds)
 # the parts of a sweep, one concept each; their public names stay importable from here
 from .chunking import CHUNKS_PER_WORKER, chunk_plan, chunk_size, fresh_seed, point_seed, run_points
 from .sweep_dask import TIMEOUT_ENV, run_on_cluster
@@ -121,14 +121,7 @@ def _check(func, grid, progress, retries, chunk, timeout):
 
 def _env_timeout() -> float:
     """The chunk timeout of ``BVI_SWEEP_TIMEOUT`` (default 1800 s)."""
-    raw = os.environ.get(TIMEOUT_ENV, "1800")
-    try:
-        timeout = float(raw)
-    except ValueError:
-        raise ValueError(f"{TIMEOUT_ENV} must be a number of seconds > 0, got {raw!r}") from None
-    if not 0 < timeout < math.inf:
-        raise ValueError(f"{TIMEOUT_ENV} must be a number of seconds > 0, got {raw!r}")
-    return timeout
+    return env_seconds(TIMEOUT_ENV, 1800)
 
 
 def _check_rest(func, grid, desc, serial, seed, store, key) -> tuple:
