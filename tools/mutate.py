@@ -58,10 +58,18 @@ CORE = {
     "fe": ["tests/test_fe.py"],
     "admissible": ["tests/test_admissible.py"],
     "newmark": ["tests/test_newmark.py"],
-    "road": ["tests/test_road.py"],
+    "road": ["tests/test_road.py"],            # since the split mostly re-exports: mutate the four below
+    "road_base": ["tests/test_road.py", "tests/test_road_features.py"],
+    "road_profile": ["tests/test_road.py"],
+    "road_function": ["tests/test_road.py", "tests/test_road_record.py"],
+    "road_input": ["tests/test_road.py", "tests/test_simulate.py"],
+    "beam_column": ["tests/test_statics.py"],   # the exact beam-column solution (split from statics)
     "vehicles": ["tests/test_vehicles.py"],
     "metrics": ["tests/test_metrics.py"],
     "identify": ["tests/test_identify.py"],
+    "likelihood": ["tests/test_identify.py"],   # split from identify: features, likelihood, Posterior
+    "pass_model": ["tests/test_identify.py"],
+    "pass_batch": ["tests/test_identify.py"],
 }
 
 #: Extra environment per module (none now).  newmark runs compiled: mutmut forks every mutant's test
@@ -107,6 +115,11 @@ PATH = {
     "rigidity": "model/rigidity",
     "vehicles": "model/vehicles",
     "road": "model/road",
+    "road_base": "model/road_base",
+    "road_profile": "model/road_profile",
+    "road_function": "model/road_function",
+    "road_input": "model/road_input",
+    "beam_column": "model/beam_column",
     "road_features": "model/road_features",
     "road_record": "model/road_record",
     "hermite": "solve/hermite",
@@ -119,6 +132,9 @@ PATH = {
     "warm": "solve/warm",
     "contact": "analysis/contact",
     "identify": "analysis/identify",
+    "likelihood": "analysis/likelihood",
+    "pass_model": "analysis/pass_model",
+    "pass_batch": "analysis/pass_batch",
     "exercises": "present/exercises",
     "webpages": "present/webpages",
     "api": "present/api",
