@@ -20,6 +20,7 @@ from __future__ import annotations
 import hashlib
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -34,6 +35,9 @@ from ...model.road import ISO_CLASSES, RoadProfile
 from ...infra.sweep import sweep
 from ..thesis.params import EI_G_CH4, P_CH4, chapter4_bridge, table_4_2_quarter_car
 from ...model.vehicles import QuarterCar
+
+if TYPE_CHECKING:                          # for the annotations (and the API pages); imported when used
+    import pandas as pd
 
 #: The two stiffness hypotheses: the thesis's effective rigidity (Eq. 4.17) with
 #: the geometric stiffness, or the gross rigidity with the geometric stiffness only.
