@@ -75,15 +75,16 @@ def test_hermite_default_is_the_shape_functions():
     assert np.allclose(N, [[1.0, 0.5, 0.0], [0.0, 0.25, 0.0], [0.0, 0.5, 1.0], [0.0, -0.25, 0.0]], atol=1e-15)
 
 
-def test_buckling_load_memo_depends_on_geometry_and_rigidity_only():
-    """fe.buckling_load is kept per (spans, EI, continuity, elements): the mass does not enter
-    K v = P K_G1 v, EI scales P_cr linearly, and the value is pi^2 EI / L^2 of a simply supported
-    span whether computed or remembered."""
+def test_buckling_load_memo_depends_on_geometry_only_and_scales_with_EI():
+    """fe.buckling_load keeps P_cr / EI per (spans, continuity, elements): the mass does not enter
+    K v = P K_G1 v and K is EI times a matrix of the geometry.  Closed form (Euler, pi^2 EI / L^2 of a
+    simply supported span) at the rigidity computed first and at two others answered from the memo."""
     base = dict(spans=[20.0], EI=1e9, m=1000.0)
     P = bvi.Bridge(**base).buckling_load
     np.testing.assert_allclose(P, np.pi**2 * 1e9 / 20.0**2, rtol=1e-6)
     assert bvi.Bridge(**dict(base, m=5000.0)).buckling_load == P
-    np.testing.assert_allclose(bvi.Bridge(**dict(base, EI=3e9)).buckling_load, 3 * P, rtol=1e-9)
+    for EI in (3e9, 0.37e9):
+        np.testing.assert_allclose(bvi.Bridge(**dict(base, EI=EI)).buckling_load, np.pi**2 * EI / 20.0**2, rtol=1e-6)
     simple = bvi.Bridge(spans=[20.0, 30.0], EI=1e9, m=1000.0, continuous=False).buckling_load
     np.testing.assert_allclose(simple, np.pi**2 * 1e9 / 30.0**2, rtol=1e-6)          # the longer span
     assert bvi.Bridge(spans=[20.0, 30.0], EI=1e9, m=1000.0).buckling_load > 1.05 * simple  # the short span restrains

@@ -337,6 +337,29 @@ def test_pass_batch_matches_simulate_pass_by_pass():
             assert np.max(np.abs(model.features(got) - model.features(ref))) < 1e-6
 
 
+def test_pass_batch_threads_give_the_serial_records_bit_for_bit(monkeypatch):
+    """The kernels of a batch run in threads (nogil): each pass writes only its own arrays, so 1 thread and 3
+    threads give identical records (bitwise), in the order of the seeds; BVI_PASS_THREADS is checked."""
+    from bvi_lib.analysis import pass_batch
+    car = bvi.QuarterCar(mv=1000.0, kv=4.0e4, cv=0.0)
+    model = identify.PassModel(car, 20.0, 2e-3, lambda pct: thesis.chapter4_bridge(pct),
+                               lambda s: bvi.RoadProfile("B", 60.0, seed=s, amplitude="iso"), 0.01)
+    tables = model.tables(80.0)
+    runs = {}
+    for n in ("1", "3"):
+        monkeypatch.setenv(pass_batch.THREADS_ENV, n)
+        assert pass_batch.threads() == int(n)
+        batch = pass_batch.PassBatch(tables, car, 20.0, 2e-3, model.road_of, "exact", 0.0, model.n_record, 0.01)
+        runs[n] = batch.records(np.random.SeedSequence(9).spawn(5))    # fresh seeds: spawn() mutates them
+    assert runs["1"].shape == (5, model.n_record)
+    assert np.array_equal(runs["1"], runs["3"])
+    assert len({r.tobytes() for r in runs["1"]}) == 5                    # five different roads, not one repeated
+    for bad in ("0", "two", "2.5", "65"):
+        monkeypatch.setenv(pass_batch.THREADS_ENV, bad)
+        with pytest.raises(ValueError, match="BVI_PASS_THREADS"):
+            pass_batch.threads()
+
+
 def test_features_many_equals_features_record_by_record():
     """The vectorised features against the one-record function (the bincount of the band means)."""
     rng = np.random.default_rng(2)

@@ -30,11 +30,15 @@ def test_serve_command_binds_loopback_and_uses_the_preheat_config():
     assert cfg["VoilaConfiguration"]["default_pool_size"] >= 1
     assert cfg["Voila"]["ip"] == "127.0.0.1"
     assert "--VoilaConfiguration.default_pool_size=3" in serve.voila_command(pool=3)
+    assert not any("fill_delay" in a for a in cmd)                      # voila.json's refill delay by default
+    assert "--VoilaKernelManager.fill_delay=3600" in serve.voila_command(pool=22, fill_delay=3600)
 
 
-@pytest.mark.parametrize("kw, match", [({"port": 0}, "port"), ({"ip": "localhost:80"}, "ip"), ({"pool": 0}, "pool")])
+@pytest.mark.parametrize("kw, match", [({"port": 0}, "port"), ({"ip": "localhost:80"}, "ip"), ({"pool": 0}, "pool"),
+                                       ({"fill_delay": -1.0}, "fill_delay"), ({"fill_delay": float("nan")}, "fill_delay"),
+                                       ({"fill_delay": "soon"}, "fill_delay")])
 def test_serve_command_rejects_bad_input(kw, match):
-    with pytest.raises(ValueError, match=match):
+    with pytest.raises((ValueError, TypeError), match=match):
         serve.voila_command(**kw)
 
 

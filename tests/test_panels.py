@@ -158,6 +158,39 @@ def test_blitted_image_equals_a_full_redraw():
     assert (np.abs(_pixels(blit) - _pixels(panel.render(a=2.0))).max(axis=2) > 24).sum() > 20   # a move changes pixels
 
 
+def test_new_limits_keep_the_layout_unless_the_tick_labels_need_more_room():
+    """A move that changes the y limits redraws the static part; the layout engine runs again only when
+    the new tick labels are longer (tick_room), so the axes keep their place for same-width labels and
+    make room for wider ones; the labels stay inside the figure, and the image equals a full draw of that
+    state on the kept layout within the tolerance of test_blitted_image_equals_a_full_redraw."""
+    from bvi_lib.infra.panels import encode_png, tick_room
+
+    def compute(a):
+        return a
+
+    panel = Panel(compute, _ToyView(), [Control.slider("a", "a [m]", 1.0, 0.0, 5e5, 0.5)], prefetch=False)
+    panel.render(a=1.0)
+    ax = panel.live_figure.axes[0]
+    box, room = ax.get_position().bounds, tick_room(panel.live_figure)
+    panel.render(a=2.0)                                  # refitted limits (0-1 -> 0-2), labels no longer
+    assert ax.get_ylim()[1] > 1.5 and all(n <= o for n, o in zip(tick_room(panel.live_figure), room))
+    assert ax.get_position().bounds == box               # no new layout
+    panel.render(a=300000.0)                             # labels of six digits: a new layout makes room
+    assert max(tick_room(panel.live_figure)) > max(room)
+    assert ax.get_position().x0 > box[0]                 # the axes moved right for the wider labels
+    blit = panel.render(a=320000.0)                      # new limits, labels no longer: layout kept
+    fig = panel.live_figure
+    inside = fig.bbox.padded(1.0)
+    tight = ax.get_tightbbox(fig.canvas.get_renderer())
+    assert inside.x0 <= tight.x0 and tight.x1 <= inside.x1 and inside.y0 <= tight.y0 and tight.y1 <= inside.y1
+    for artist in panel.dynamic_artists():
+        artist.set_animated(False)
+    fig.canvas.draw()                                    # a full draw with that layout
+    full = encode_png(panel.live_figure.canvas)
+    diff = np.abs(_pixels(blit) - _pixels(full)).max(axis=2) > 24
+    assert diff.mean() < 0.002, f"{diff.sum()} pixels differ"
+
+
 def test_figure_does_not_freeze_the_live_panel():
     """A static figure() made while the panel is on screen leaves the live view's artists alone."""
     panel = _toy()

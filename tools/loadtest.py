@@ -106,6 +106,8 @@ class LoadResult:
     students_start_s: float = float("nan")         # time of the first student, on the memory samples' clock
     browser_first_render_s: float = float("nan")   # headless Chromium on a pool kernel (browser=True)
     browser_redraw_s: list = field(default_factory=list)
+    fill_delay_s: float | None = None              # Voila's refill delay (None: voila.json's)
+    pool_filled_s: float = float("nan")            # when Voila logged the pool filled (fill_delay given)
 
     @staticmethod
     def quantile(values, q: float) -> float:
@@ -123,7 +125,10 @@ class LoadResult:
         lines = [
             f"machine: {self.machine}; load before: {self.load_before}; after: {self.load_after}",
             f"{self.students} students for {self.duration_s:g} s, a move every ~{self.interval_s:g} s each, "
-            f"pool of {self.pool if self.pool is not None else 'voila.json'} preheated kernels, seed {self.seed}",
+            f"pool of {self.pool if self.pool is not None else 'voila.json'} preheated kernels, refill delay "
+            f"{'voila.json' if self.fill_delay_s is None else f'{self.fill_delay_s:g} s'}, seed {self.seed}"
+            + (f"; pool filled at {self.pool_filled_s:.0f} s, students from {self.students_start_s:.0f} s"
+               if self.pool_filled_s == self.pool_filled_s else ""),
             f"first render: cold (server's first visit) {self.cold_first_render_s:.2f} s, after warm-up "
             f"{self.warm_first_render_s:.2f} s; students: p50 {q(self.first_render_s, .5):.2f} s, "
             f"p95 {q(self.first_render_s, .95):.2f} s, max {max(self.first_render_s, default=float('nan')):.2f} s",
@@ -480,8 +485,18 @@ async def sample_memory(pid: int, result: LoadResult, t0: float, stop: asyncio.E
             pass
 
 
+async def pool_filled(log: Path, timeout: float) -> None:
+    """Wait until Voila logs its kernel pool filled (at most `timeout` s, then TimeoutError with the log's path)."""
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < timeout:
+        if log.exists() and "is filled with" in log.read_text(errors="replace"):
+            return
+        await asyncio.sleep(1.0)
+    raise TimeoutError(f"Voila did not log its kernel pool filled within {timeout:.0f} s (log: {log})")
+
+
 async def drive(base: str, pid: int, result: LoadResult, ramp: float, seed: int, startup_timeout: float,
-                pool_wait: float, seen: set, browser: bool = False, browser_out=None):
+                pool_wait: float, seen: set, browser: bool = False, browser_out=None, log: Path | None = None):
     from tornado.httpclient import AsyncHTTPClient
 
     AsyncHTTPClient.configure(None, max_clients=MAX_STUDENTS + 4)
@@ -502,6 +517,9 @@ async def drive(base: str, pid: int, result: LoadResult, ramp: float, seed: int,
         if not result.students:
             return
         await asyncio.sleep(pool_wait)
+        if result.fill_delay_s is not None and log is not None:     # a class: start once the whole pool is heated
+            await pool_filled(log, startup_timeout)
+            result.pool_filled_s = round(time.monotonic() - t0, 1)
         result.students_start_s = round(time.monotonic() - t0, 1)
         tasks = []
         for k in range(result.students):
@@ -523,7 +541,7 @@ async def _later(delay: float, coro):
 
 def run(students: int = 20, duration: float = 120.0, interval: float = 3.0, ramp: float | None = None,
         pool: int | None = None, seed: int = 2026, startup_timeout: float = 600.0, pool_wait: float = 20.0,
-        log_dir=None, browser: bool = False) -> LoadResult:
+        log_dir=None, browser: bool = False, fill_delay: float | None = None) -> LoadResult:
     """Serve the dashboard, drive it with `students` protocol clients, stop the server (module docstring).
 
     Parameters
@@ -546,6 +564,10 @@ def run(students: int = 20, duration: float = 120.0, interval: float = 3.0, ramp
         Keep Voila's log (``voila.log``) and the browser's screenshots there (default: discarded).
     browser : bool
         After the two warm-up visits, also open the dashboard in headless Chromium (:func:`browser_visit`).
+    fill_delay : float, optional
+        Voila's refill delay (:func:`bvi_lib.app.serve.voila_command`); given, the students arrive only once
+        Voila has logged the pool filled (a class served with ``--pool N --fill-delay``: give a pool of the
+        students plus the two warm-up visits, and the browser's).
     """
     from bvi_lib.infra.checks import check_int, check_real
     from bvi_lib.app.serve import voila_command
@@ -554,7 +576,7 @@ def run(students: int = 20, duration: float = 120.0, interval: float = 3.0, ramp
     duration = check_real("duration", duration, 1.0, MAX_DURATION)
     interval = check_real("interval", interval, 0.2, 600.0)
     ramp = duration / 4 if ramp is None else check_real("ramp", ramp, 0.0, MAX_DURATION)
-    result = LoadResult(students, duration, interval, pool, machine(), load(), seed=seed)
+    result = LoadResult(students, duration, interval, pool, machine(), load(), seed=seed, fill_delay_s=fill_delay)
     port = browser_panels.free_port()
     env = dict(os.environ, BVI_QUIET="1", PYTHONUNBUFFERED="1",
                PYTHONPATH=os.pathsep.join([str(ROOT)] + [p for p in [os.environ.get("PYTHONPATH")] if p]))
@@ -566,12 +588,14 @@ def run(students: int = 20, duration: float = 120.0, interval: float = 3.0, ramp
         log = Path(log_dir or work) / "voila.log"
         proc, seen = None, set()
         try:
-            with browser_panels.server(voila_command(port, pool=pool), port, env, log, cwd=work) as proc:
+            with browser_panels.server(voila_command(port, pool=pool, fill_delay=fill_delay), port, env, log,
+                                       cwd=work) as proc:
                 result.server_pid = proc.pid
-                deadline = startup_timeout * (4 if browser else 3) + 3 * pool_wait + duration + ramp + 180.0
+                deadline = (startup_timeout * ((4 if browser else 3) + (fill_delay is not None)) + 3 * pool_wait + duration + ramp
+                            + 180.0)
                 try:
                     asyncio.run(asyncio.wait_for(drive(f"http://127.0.0.1:{port}", proc.pid, result, ramp, seed,
-                                                       startup_timeout, pool_wait, seen, browser, log_dir),
+                                                       startup_timeout, pool_wait, seen, browser, log_dir, log),
                                                  deadline))
                 except asyncio.TimeoutError:
                     result.errors.append(f"the run passed its deadline of {deadline:.0f} s and was stopped")
@@ -636,6 +660,8 @@ def main(argv=None) -> int:
     ap.add_argument("--interval", type=float, default=3.0, help="mean seconds between moves of a student (default 3)")
     ap.add_argument("--ramp", type=float, default=None, help="students arrive over this many s (default duration/4)")
     ap.add_argument("--pool", type=int, default=None, help="preheated kernels (default: voila.json)")
+    ap.add_argument("--fill-delay", type=float, default=None,
+                    help="Voila's refill delay in s (default: voila.json); given, students arrive once the pool is filled")
     ap.add_argument("--seed", type=int, default=2026, help="seed of the students' choices and pauses")
     ap.add_argument("--json", default=None, help="also write the measurements to this file")
     ap.add_argument("--browser", action="store_true",
@@ -644,7 +670,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     signal.signal(signal.SIGTERM, _interrupt)     # `timeout`, `kill`: stop the server and kernels as Ctrl-C does
     res = run(args.students, args.duration, args.interval, args.ramp, args.pool, args.seed, log_dir=args.log_dir,
-              browser=args.browser)
+              browser=args.browser, fill_delay=args.fill_delay)
     print(res.summary())
     if args.json:
         Path(args.json).write_text(json.dumps(asdict(res), indent=1))

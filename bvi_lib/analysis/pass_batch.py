@@ -28,10 +28,14 @@ Convention: upward positive displacement, SI units (m, s, m/s^2).
 """
 from __future__ import annotations
 
+import os
 import warnings
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
+from ..infra.checks import check_int
+from ..infra.cluster import n_cores, on_worker
 from ..model.road import RoadProfile
 from ..solve.precompute import Precomputation, initial_table, profile_step, profile_table
 from ..solve.simulate import Convoy, axle_key, initial_state, run_kernel, simulate, time_grid
@@ -39,6 +43,23 @@ from ..model.vehicles import as_systems
 
 #: Passes per FFT / kernel batch (bounds the work arrays: 64 x 6001 complex = 6 MB).
 BATCH = 64
+
+#: Environment variable: threads that step the passes of a batch (default: the cores this process may use).
+THREADS_ENV = "BVI_PASS_THREADS"
+
+
+def threads() -> int:
+    """Threads for the kernels of a batch: ``BVI_PASS_THREADS`` (1-64) or the cores this process may use;
+    1 inside a Dask worker (its cores are the cluster's)."""
+    if on_worker():
+        return 1
+    raw = os.environ.get(THREADS_ENV, "").strip()
+    if raw:
+        try:
+            return check_int(THREADS_ENV, int(raw), 1, 64)
+        except ValueError:
+            raise ValueError(f"{THREADS_ENV} must be a whole number of threads, 1-64, got {raw!r}") from None
+    return n_cores()
 
 
 class PassBatch:
@@ -122,6 +143,16 @@ class PassBatch:
                             X0, Xd0, Xdd0, 0.01, 50, self.t)
         return out["Zdd"][:, self.body]
 
+    def run_all(self, u0, du0) -> list:
+        """:meth:`run` of every pass (rows of `u0`, `du0`), in :func:`threads` threads: the kernel holds
+        no GIL, and each pass writes only its own arrays, so the records are those of a serial loop."""
+        n = len(u0)
+        workers = min(threads(), n)
+        if workers < 2:
+            return [self.run(u0[j], du0[j]) for j in range(n)]
+        with ThreadPoolExecutor(workers, thread_name_prefix="bvi-pass") as pool:
+            return list(pool.map(self.run, u0, du0))
+
     def simulated(self, road) -> np.ndarray:
         """Body acceleration on the bridge of one pass through ``simulate`` (the general case)."""
         with warnings.catch_warnings():
@@ -141,7 +172,7 @@ class PassBatch:
             roads = [self.road_of(road_seed) for road_seed, _ in chunk]
             if self.direct:
                 u0, du0 = self.roads(roads)
-                accs = [self.run(u0[j], du0[j]) for j in range(len(roads))]
+                accs = self.run_all(u0, du0)
             else:
                 accs = [self.simulated(road) for road in roads]
             for j, a in enumerate(accs):

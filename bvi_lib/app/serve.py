@@ -14,6 +14,15 @@ students).  The price: one kernel process per student (memory, measured by
 ``tools/loadtest.py``) and a refill of ~one notebook execution per visit, so
 a class arriving all at once faster than the pool refills waits for kernels.
 
+For a class: a pool of the class size (plus the teacher's visits), started
+before the class, and refills held back (``--fill-delay``, Voilà's
+``VoilaKernelManager.fill_delay``: seconds between a kernel taken and its
+replacement started).  With the default 1 s every arriving student starts a
+notebook execution beside the others' redraws, which on 2 cores is what made
+the redraws slow (``tools/loadtest.py``: p95 3.7 s for 20 students on a pool
+of 4, 7.3 s on a pool of 20 refilling at once).  Held back past the lesson,
+the kernels only redraw.  The initial fill is never delayed.
+
 The settings are ``voila.json`` at the repository root (read by Voilà from its
 working folder, so ``python3 -m voila notebooks/dashboard.ipynb`` run there uses
 them too): preheating, the pool size, the interface bound to 127.0.0.1, and
@@ -38,6 +47,7 @@ kernels).  ``tools/loadtest.py`` measures it with simulated students.
 
     python3 -m bvi_lib serve                    # http://127.0.0.1:8866/, pool of 4
     python3 -m bvi_lib serve --pool 8 --port 8900
+    python3 -m bvi_lib serve --pool 22 --fill-delay 3600   # a class of 20: wait for 'is filled', then open
     python3 -m bvi_lib serve --ip 0.0.0.0       # the class network: anyone who reaches it may use it
 """
 from __future__ import annotations
@@ -47,7 +57,7 @@ import os
 import sys
 from pathlib import Path
 
-from ..infra.checks import check_int
+from ..infra.checks import check_int, check_real
 
 ROOT = Path(__file__).resolve().parents[2]
 DASHBOARD = "notebooks/dashboard.ipynb"
@@ -56,7 +66,7 @@ DEFAULT_PORT = 8866
 
 
 def voila_command(port: int = DEFAULT_PORT, ip: str = "127.0.0.1", pool: int | None = None,
-                  notebook: str = DASHBOARD, python: str = sys.executable) -> list:
+                  notebook: str = DASHBOARD, python: str = sys.executable, fill_delay: float | None = None) -> list:
     """The Voilà command line run from a folder holding ``voila.json`` (module docstring).
 
     Parameters
@@ -69,6 +79,9 @@ def voila_command(port: int = DEFAULT_PORT, ip: str = "127.0.0.1", pool: int | N
         Preheated kernels kept ready (default: ``voila.json``'s).
     notebook : str
         Path of the dashboard, relative to the working folder.
+    fill_delay : float, optional
+        Seconds from a kernel taken from the pool to its replacement started, 0-86400 (default: ``voila.json``'s,
+        1 s).  A class: longer than the lesson (module docstring).
     """
     port = check_int("port", port, 1, 65535)
     try:
@@ -78,12 +91,15 @@ def voila_command(port: int = DEFAULT_PORT, ip: str = "127.0.0.1", pool: int | N
     cmd = [python, "-m", "voila", notebook, "--no-browser", f"--port={port}", f"--Voila.ip={ip}"]
     if pool is not None:
         cmd.append(f"--VoilaConfiguration.default_pool_size={check_int('pool', pool, 1, 64)}")
+    if fill_delay is not None:
+        cmd.append(f"--VoilaKernelManager.fill_delay={check_real('fill_delay', fill_delay, 0.0, 86400.0):g}")
     return cmd
 
 
-def serve(port: int = DEFAULT_PORT, ip: str = "127.0.0.1", pool: int | None = None) -> None:
+def serve(port: int = DEFAULT_PORT, ip: str = "127.0.0.1", pool: int | None = None,
+          fill_delay: float | None = None) -> None:
     """Replace this process by Voilà serving the dashboard from the repository root (never returns)."""
-    cmd = voila_command(port, ip, pool)
+    cmd = voila_command(port, ip, pool, fill_delay=fill_delay)
     if not ipaddress.ip_address(ip).is_loopback:
         print(f"warning: serving on {ip}: without a token anyone who reaches this address can use the "
               f"dashboard's kernels", file=sys.stderr)

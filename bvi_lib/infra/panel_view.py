@@ -1,5 +1,6 @@
 """How a live panel draws (:class:`View`: axes and artists made once, data set on them per move),
-and y limits that move as little as possible (:func:`steady_ylim`).  Knows no physics; the panel
+y limits that move as little as possible (:func:`steady_ylim`) and the tick-label room a layout
+leaves (:func:`tick_room`).  Knows no physics; the panel
 itself is :class:`bvi_lib.infra.panels.Panel`.
 """
 from __future__ import annotations
@@ -53,3 +54,18 @@ def steady_ylim(ax, *arrays, margin: float = 0.08, fill: float = 0.4) -> None:
             return
     ax.set_ylim(lo - margin * span, hi + margin * span)
     ax._bvi_steady = True
+
+
+def tick_room(fig) -> tuple:
+    """The longest tick label (with its offset text) of each axis of `fig`, in characters, for its
+    current limits: the room the layout must leave.  A move whose new limits need no longer labels keeps
+    the last layout (a redraw of the static part without the layout engine: ~2x cheaper), so the
+    axes do not jump either."""
+    out = []
+    for ax in fig.axes:
+        for axis in (ax.xaxis, ax.yaxis):
+            fmt = axis.get_major_formatter()
+            labels = fmt.format_ticks(list(axis.get_major_locator()()))
+            offset = fmt.get_offset() if hasattr(fmt, "get_offset") else ""
+            out.append(max((len(t) for t in labels), default=0) + len(offset))
+    return tuple(out)

@@ -58,7 +58,7 @@ from PIL import Image as PILImage
 from .checks import check_bool, check_callable, check_instance, check_int, check_keywords, check_real, check_text
 # a panel's parts, one module each; their public names stay importable from here
 from .controls import CONTROL_WIDTH, Control  # noqa: F401
-from .panel_view import View, steady_ylim  # noqa: F401
+from .panel_view import View, steady_ylim, tick_room  # noqa: F401
 
 #: The status line's text before the first move: it holds the line's height from the start, so the
 #: figure does not jump when the first "redrawn in ..." appears.
@@ -146,6 +146,7 @@ class Panel:
         self._memo = {}
         self._fig = None
         self._background = None
+        self._room = ()                                 # tick label lengths the layout was made for
         self._previous = None
         self._box = None
         self._image = self._status = None
@@ -247,7 +248,10 @@ class Panel:
         for a in dynamic:
             a.set_animated(True)
         if relayout or self._background is None:
-            fig.set_layout_engine("constrained")
+            room = tick_room(fig)
+            if self._background is None or any(n > o for n, o in zip(room, self._room)):
+                fig.set_layout_engine("constrained")   # wider tick labels: lay the figure out again
+                self._room = room
             canvas.draw()                              # static part only (dynamic artists are animated)
             fig.set_layout_engine("none")
             self._background = canvas.copy_from_bbox(fig.bbox)

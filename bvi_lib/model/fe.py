@@ -21,6 +21,8 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 
+from ..infra.blas import one_thread
+
 #: Elements per span of the reference basis.  Hermite cubics converge as h^4:
 #: with 160 elements per span the tenth frequency of a single 18 m span is
 #: within 1.1e-6 of the closed form (tests/test_fe.py).
@@ -169,20 +171,23 @@ def buckling_load(bridge, n_el_per_span: int = 40) -> float:
 
     Solves ``K v = P K_G1 v`` on every segment and returns the smallest
     ``P``.  Checked against ``pi^2 EI / L^2`` for a simply supported span in
-    tests/test_fe.py.  ``K`` and ``K_G1`` depend on the spans, ``EI`` and the
-    continuity only: the result is kept per ``(spans, EI, continuous,
+    tests/test_fe.py.  ``K`` is ``EI`` times a matrix of the geometry and ``K_G1``
+    does not hold ``EI``, so ``P_cr = EI * p_cr`` with ``p_cr`` of the spans and
+    the continuity only: ``p_cr`` is kept per ``(spans, continuous,
     n_el_per_span)`` (the last :data:`BUCKLING_MEMO`), so that building a
     prestressed Bridge, which checks ``P < P_cr``, costs microseconds after the
-    first of its geometry (a drive-by cache key builds 16 of them).
+    first of its geometry, whatever its rigidity (a drive-by cache key builds 16
+    of them, and the effective-rigidity hypothesis gives each level its own EI).
     """
-    key = (tuple(bridge.spans), float(bridge.EI), bool(bridge.continuous), int(n_el_per_span))
+    key = (tuple(bridge.spans), bool(bridge.continuous), int(n_el_per_span))
     if key not in _BUCKLING:
         if len(_BUCKLING) >= BUCKLING_MEMO:
             _BUCKLING.pop(next(iter(_BUCKLING)))
-        _BUCKLING[key] = _buckling_load(bridge, n_el_per_span)
-    return _BUCKLING[key]
+        _BUCKLING[key] = _buckling_load(bridge, n_el_per_span) / float(bridge.EI)
+    return float(bridge.EI) * _BUCKLING[key]
 
 
+@one_thread                                          # a few hundred rows: see bvi_lib.infra.blas
 def _buckling_load(bridge, n_el_per_span: int) -> float:
     P_cr = np.inf
     for seg in bridge.segments:

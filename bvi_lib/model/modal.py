@@ -28,6 +28,7 @@ import scipy.sparse.linalg as spla
 from . import fe
 from .admissible import admissible_functions
 from .bridge import Bridge
+from ..infra.blas import one_thread
 from ..infra.checks import check_choice, check_instance, check_int, check_positions
 from ..infra.plotting import plot_modes
 
@@ -292,6 +293,7 @@ def modal_analysis(bridge, n_modes: int = 10, method: str = "ritz",
     return basis
 
 
+@one_thread                                      # small dense problems: see bvi_lib.infra.blas
 def _modal_analysis(bridge, n_modes, method, n_functions, n_elements) -> ModalBasis:
     if method == "ritz":
         if n_elements is not None:

@@ -42,6 +42,9 @@ their arithmetic: inlining them, and writing the histories with explicit
 loops instead of row assignments, took the Chapter 3 coupled run at
 dt = 1e-4 from 8.1 ms to 2.9 ms with bitwise-identical results (the order of
 the floating-point operations is unchanged; ``python3 -m bvi_lib bench``).
+The two kernels run without the GIL (``nogil=True``: they touch no Python
+object), so independent crossings can step in threads of one process
+(:class:`bvi_lib.analysis.pass_batch.PassBatch` does, one per core).
 
 Newmark constants: ``gamma = 1/2``, ``beta = 1/4`` (average acceleration),
 total (not incremental) form, so time-varying matrices are exact at
@@ -152,7 +155,7 @@ def run_coupled(bridge, vehicle, axles, v, k, state0, out, blocks=None):
     return run_convoy(bridge, vehicle, blocks, axles, v, k, state0, out)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def run_convoy(bridge, vehicle, blocks, axles, v, k, state0, out):
     """Coupled scheme; fills the output arrays, returns (status, step).
 
@@ -474,7 +477,7 @@ def _equilibrium_ok(n, phi, kb, hb, qs, Kveff, A, kc, cc, hv, zs, u, ud, Fk, Fma
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def run_iterative(bridge, vehicle, axles, v, k, state0, control, out, iters):
     """Iterative (uncoupled) scheme; returns (status, step).
 
