@@ -34,6 +34,12 @@ def test_serve_command_binds_loopback_and_uses_the_preheat_config():
     assert "--VoilaKernelManager.fill_delay=3600" in serve.voila_command(pool=22, fill_delay=3600)
 
 
+def test_server_kernels_get_one_blas_thread_unless_the_user_set_one():
+    env = serve.server_environment({"PATH": "/bin", "OMP_NUM_THREADS": "4"})
+    assert env["OPENBLAS_NUM_THREADS"] == "1" and env["MKL_NUM_THREADS"] == "1"
+    assert env["OMP_NUM_THREADS"] == "4" and env["PATH"] == "/bin"
+
+
 @pytest.mark.parametrize("kw, match", [({"port": 0}, "port"), ({"ip": "localhost:80"}, "ip"), ({"pool": 0}, "pool"),
                                        ({"fill_delay": -1.0}, "fill_delay"), ({"fill_delay": float("nan")}, "fill_delay"),
                                        ({"fill_delay": "soon"}, "fill_delay")])

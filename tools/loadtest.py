@@ -578,7 +578,9 @@ def run(students: int = 20, duration: float = 120.0, interval: float = 3.0, ramp
     ramp = duration / 4 if ramp is None else check_real("ramp", ramp, 0.0, MAX_DURATION)
     result = LoadResult(students, duration, interval, pool, machine(), load(), seed=seed, fill_delay_s=fill_delay)
     port = browser_panels.free_port()
-    env = dict(os.environ, BVI_QUIET="1", PYTHONUNBUFFERED="1",
+    from bvi_lib.app.serve import server_environment
+
+    env = dict(server_environment(), BVI_QUIET="1", PYTHONUNBUFFERED="1",
                PYTHONPATH=os.pathsep.join([str(ROOT)] + [p for p in [os.environ.get("PYTHONPATH")] if p]))
     env.pop("BVI_PANELS", None)                                   # live panels
     with tempfile.TemporaryDirectory(prefix="bvi-loadtest-") as work:

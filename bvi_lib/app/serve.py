@@ -65,6 +65,21 @@ CONFIG = ROOT / "voila.json"
 DEFAULT_PORT = 8866
 
 
+#: Set for the server and so for every kernel (unless already set): one BLAS/OpenMP thread per kernel, as
+#: Dask gives its workers.  A class server runs a kernel per student on a few cores; OpenBLAS's threads
+#: spin while they wait for a core (:mod:`bvi_lib.infra.blas`), which made 22 kernels executing the
+#: dashboard at once fight for the 2 cores.
+KERNEL_ENVIRON = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+
+
+def server_environment(base=None) -> dict:
+    """`base` (default ``os.environ``) with :data:`KERNEL_ENVIRON` for the names it does not set."""
+    env = dict(os.environ if base is None else base)
+    for k, v in KERNEL_ENVIRON.items():
+        env.setdefault(k, v)
+    return env
+
+
 def voila_command(port: int = DEFAULT_PORT, ip: str = "127.0.0.1", pool: int | None = None,
                   notebook: str = DASHBOARD, python: str = sys.executable, fill_delay: float | None = None) -> list:
     """The Voilà command line run from a folder holding ``voila.json`` (module docstring).
@@ -106,4 +121,4 @@ def serve(port: int = DEFAULT_PORT, ip: str = "127.0.0.1", pool: int | None = No
     print(f"serving {DASHBOARD} at http://{ip}:{port}/ (preheated kernels, {CONFIG.name}); the first visit is "
           f"fast once Voila logs 'Kernel pool ... is filled'. Ctrl-C stops it.", file=sys.stderr, flush=True)
     os.chdir(ROOT)
-    os.execv(cmd[0], cmd)
+    os.execve(cmd[0], cmd, server_environment())
