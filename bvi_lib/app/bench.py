@@ -38,6 +38,7 @@ panels and one redraw as a real page shows them.  Alone::
 """
 from __future__ import annotations
 
+from ..infra import cluster
 from .bench_app import dashboard_section, load_tool
 from .bench_solver import (bridge_rows, building_blocks_section, chapter3_section, cold_start_section,
                            convoy_section, kernel_inputs, naive_compiled, naive_coupled, reuse_section)
@@ -63,5 +64,6 @@ def main() -> int:
     for section in (sweep_section, identify_section, profile_section):
         print(f"\n  [{machine()}]", end="")
         section()
-    dashboard_section()
+    cluster.shutdown()           # the sweeps' local cluster, closed while its event loop runs (at exit
+    dashboard_section()          # it printed a CommClosedError traceback after the dashboard section)
     return 0
