@@ -22,8 +22,11 @@ three time steps the thesis timed (0.5 h, 3 h, 22 h in Matlab).
 The sweep section times a 400-crossing roughness Monte Carlo of the
 chapter-4 quarter car (Table 4.2 case 1, 10 m/s, class A, 60 m bridge at
 full prestress, dt = 1e-4) through :func:`bvi_lib.sweep`: serially, on a
-2-worker local Dask cluster, the per-task overhead of the cluster, and the
-time to resume after an interruption at 50 %.
+2-worker local Dask cluster, the same crossings shared by two plain
+processes running at once (the yardstick: what two processes get from this
+machine at all, :func:`~bvi_lib.app.bench_studies.two_processes`), the
+per-task overhead of the cluster, and the time to resume after an
+interruption at 50 %.
 
 The dashboard section serves ``notebooks/dashboard.ipynb`` as ``python3 -m
 bvi_lib serve`` does (Voila, preheated kernels) and times the first render of

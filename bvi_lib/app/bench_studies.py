@@ -20,7 +20,7 @@ from ..studies.thesis.params import RITZ_FUNCTIONS, chapter4_bridge, table_4_2_q
 def _noop(x):
     return x
 
-def _monte_carlo_crossing():
+def monte_carlo_crossing():
     """One crossing of the sweep benchmark as a function of the road seed (peak body acceleration), and
     the dict whose ``"at"`` seed interrupts it (a closure value: the sweep's fingerprint does not see it)."""
     bridge = chapter4_bridge(100.0)
@@ -35,9 +35,49 @@ def _monte_carlo_crossing():
                                      initial="none", weight=False).vehicle_acceleration).max())
     return crossing, interrupt
 
+#: One process of the two-process yardstick (:func:`two_processes`): warm, then time its share of the seeds.
+_SHARE_SCRIPT = """
+import sys, time
+from bvi_lib.app.bench_studies import monte_carlo_crossing
+crossing, _ = monte_carlo_crossing()
+lo, hi = int(sys.argv[1]), int(sys.argv[2])
+for seed in range(3):
+    crossing(seed)
+t0 = time.perf_counter()
+for seed in range(lo, hi):
+    crossing(seed)
+print(time.perf_counter() - t0)
+"""
+
+
+def two_processes(n: int, timeout: float = 900.0) -> float:
+    """Seconds for `n` crossings shared by two plain processes running at once (no Dask, no store):
+    the most any two-process scheme can get from this machine.  Two cores that slow each other (a
+    shared physical core, memory bandwidth) show here, not as a cost of the sweep."""
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = str(Path(__file__).resolve().parents[2])                   # this checkout's bvi_lib first
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([root] + [p for p in [os.environ.get("PYTHONPATH")] if p]))
+    halves = ((0, n // 2), (n // 2, n))
+    procs = [subprocess.Popen([sys.executable, "-c", _SHARE_SCRIPT, str(lo), str(hi)], stdout=subprocess.PIPE,
+                              text=True, env=env) for lo, hi in halves]
+    try:
+        outs = [p.communicate(timeout=timeout)[0] for p in procs]
+    finally:
+        for p in procs:
+            if p.poll() is None:
+                p.kill()
+    if any(p.returncode for p in procs):
+        raise RuntimeError(f"a process of the two-process yardstick failed (exit codes {[p.returncode for p in procs]})")
+    return max(float(o.split()[-1]) for o in outs)
+
+
 def sweep_section(n: int = 400, workers: int = 2) -> None:
     """Print the sweep figures (module docstring)."""
-    crossing, interrupt = _monte_carlo_crossing()
+    crossing, interrupt = monte_carlo_crossing()
     grid = {"seed": range(n)}
     print(f"\nSweep: {n}-crossing roughness Monte Carlo, chapter-4 quarter car (case 1, 10 m/s, class A, "
           f"60 m, dt = 1e-4, as in Section 4.4.4)")
@@ -71,6 +111,11 @@ def sweep_section(n: int = 400, workers: int = 2) -> None:
     print(f"  {'serial (this process)':<44} {t_serial:8.2f} s  {n / t_serial:8.1f} crossings/s")
     print(f"  {f'local Dask cluster, {workers} worker processes':<44} {t_par:8.2f} s  {n / t_par:8.1f} crossings/s"
           f"  ({t_serial / t_par:.2f}x; results identical: {same})")
+    if workers == 2:
+        t_two = two_processes(n)
+        print(f"  {'yardstick: 2 plain processes, no Dask':<44} {t_two:8.2f} s  {n / t_two:8.1f} crossings/s"
+              f"  ({t_serial / t_two:.2f}x: this machine's ceiling for 2 processes; the cluster gets "
+              f"{100 * t_two / t_par:.0f} % of it)")
     print(f"  {'cluster start (once per process)':<44} {t_start:8.2f} s")
     plan = chunk_plan(n, workers)
     work = t_serial / n * min(plan)
