@@ -43,17 +43,184 @@ loops instead of row assignments, took the Chapter 3 coupled run at
 dt = 1e-4 from 8.1 ms to 2.9 ms with bitwise-identical results (the order of
 the floating-point operations is unchanged; ``python3 -m bvi_lib bench``).
 
+Steps: the body of a time step is a named function, :func:`coupled_step` and
+:func:`iterative_step` (inlined into the kernels, so no call cost; each is tested on a
+hand-computed one-DOF step in ``tests/test_newmark_step.py``).  All compiled code stays
+in this one module on purpose: numba's disk cache is keyed on the source file of the
+kernel only, so a step function moved to another module could change while the kernel
+loaded from the cache kept the old, inlined step (checked with numba 0.68.1: editing an
+``inline="always"`` callee in a second file left the cached caller's result unchanged).
+Open: naming the steps costs time.  Kernels alone, interleaved in one process on the same
+arguments (Chapter 3 bridge, 10 modes, quarter car, 12001 steps at dt = 1e-4; 2-core Xeon
+2.60 GHz, shared), best of 10-15: coupled 5.7 ms inline -> 21.9 ms named at load 2.3-4.7
+(i23step), 20.0 -> 59.9 ms at load 4-14; 9-car convoy (direct solve) 22.5 -> 33.9 ms;
+iterative 48.4 -> 69.9 ms; results bitwise equal.  Diagnosis so far (i26step): the inlined
+step holds its own references to the ~50 arrays it is given, so every step adds an
+incref/decref pair per array unless LLVM's ``refprune`` removes it; the IR of the named
+coupled kernel keeps ~50 increfs in one block of the step loop (the inline kernel: none
+there).  On small kernels refprune is stopped by a decrement it cannot pair between the
+two: a division that may raise ``ZeroDivisionError`` (``error_model="python"``, 634 ms
+against 119 ms with ``error_model="numpy"`` per 1e6 steps), and an array whose last use is
+inside one branch of an ``if`` (450 ms against 110 ms when the branch is replaced by loops
+that run zero times).  Removing both from the real steps (and the early returns and ``and``
+short-circuits) kept the results bitwise but did not remove the slowdown, so a further
+cause is open.
+
 Newmark constants: ``gamma = 1/2``, ``beta = 1/4`` (average acceleration),
 total (not incremental) form, so time-varying matrices are exact at
 ``t_{n+1}``.  Signs: see :mod:`bvi_lib.model.vehicles` and :mod:`bvi_lib.model.bridge`.
 """
 from __future__ import annotations
 
+from collections import Counter
+
 import numpy as np
 from numba import njit
+from numba.core import ir
+from numba.core.analysis import compute_cfg_from_blocks
+from numba.core.compiler import CompilerBase, DefaultPassBuilder
+from numba.core.compiler_machinery import FunctionPass, register_pass
+from numba.core.ir_utils import build_definitions, replace_vars_inner, replace_vars_stmt
+from numba.core.untyped_passes import InlineInlinables
 
 #: Status codes returned by the kernels.
 OK, DIVERGED, NOT_CONVERGED = 0, 1, 2
+
+
+# ---------------------------------------------------------------------------------------------
+# Compiling the kernels: the inlined steps use the kernel's own arrays (no reference count per step)
+# ---------------------------------------------------------------------------------------------
+
+def _assigned_once(blocks):
+    """``{name: (block label, value, target)}`` of the variables of numba IR `blocks` that have
+    exactly one assignment statement."""
+    count, found = Counter(), {}
+    for label, block in blocks.items():
+        for stmt in block.body:
+            if isinstance(stmt, ir.Assign):
+                count[stmt.target.name] += 1
+                found[stmt.target.name] = (label, stmt.value, stmt.target)
+    return {name: d for name, d in found.items() if count[name] == 1}
+
+
+def _is_item(value):
+    """True for ``t[i]`` with a constant non-negative int ``i`` (numba's static_getitem)."""
+    return (isinstance(value, ir.Expr) and value.op == "static_getitem" and isinstance(value.index, int)
+            and not isinstance(value.index, bool) and value.index >= 0)
+
+
+def _tuple_source(name, once):
+    """What the tuple variable `name` always is, following aliases and at most one unpacking
+    (``exhaust_iter``): ``("items", item variables, count)`` for a ``build_tuple``, otherwise
+    ``("var", variable, count)``; ``count`` is the unpacking's length (None without one)."""
+    count, seen = None, set()
+    while name in once and name not in seen:
+        seen.add(name)
+        value = once[name][1]
+        if isinstance(value, ir.Var):
+            name = value.name
+        elif isinstance(value, ir.Expr) and value.op == "exhaust_iter" and count is None:
+            name, count = value.value.name, value.count
+        elif isinstance(value, ir.Expr) and value.op == "build_tuple":
+            return "items", value.items, count
+        else:
+            break
+    return "var", name, count
+
+
+def _equal_to(name, once, unpacked):
+    """The variable that `name` (assigned once) is a copy of -- an alias, an item of a built
+    tuple, or the same item of a tuple the kernel unpacked outside its loops -- or None."""
+    value = once[name][1]
+    if isinstance(value, ir.Var):
+        return value.name
+    if _is_item(value):
+        kind, src, count = _tuple_source(value.value.name, once)
+        if kind == "items" and count in (None, len(src)) and value.index < len(src):
+            return src[value.index].name
+        if kind == "var" and unpacked.get((src, value.index, count), name) != name:
+            return unpacked[(src, value.index, count)]
+    return None
+
+
+def _forwarding(blocks):
+    """``{variable: the variable it always equals}`` for the copies (aliases, tuple items) whose
+    chain of single assignments ends at a variable assigned once outside every loop.
+
+    Such a root is assigned at most once per call and never changes after, and every copy is
+    made after it, so reading the root in place of the copy reads the same value everywhere."""
+    once = _assigned_once(blocks)
+    loops = compute_cfg_from_blocks(blocks).loops().values()
+    in_loop = set().union(*(loop.body for loop in loops))
+    unpacked = {}                                # (tuple, index, count) -> item unpacked outside loops
+    for name, (label, value, _) in once.items():
+        if label not in in_loop and _is_item(value):
+            kind, src, count = _tuple_source(value.value.name, once)
+            if kind == "var":
+                unpacked.setdefault((src, value.index, count), name)
+    roots = {}
+
+    def root(name):
+        if name not in roots:
+            roots[name] = name                   # a cycle of copies ends here
+            other = _equal_to(name, once, unpacked) if name in once else None
+            roots[name] = root(other) if other else name
+        return roots[name]
+
+    forward = {}
+    for name in once:
+        r = root(name)
+        if r != name and r in once and once[r][0] not in in_loop and not name.startswith("$phi"):
+            forward[name] = r
+    return forward, once
+
+
+@register_pass(mutates_CFG=False, analysis_only=False)
+class ForwardStepArguments(FunctionPass):
+    """A numba compiler pass: after numba inlined the step functions into a kernel, every use of
+    a copy of a kernel variable -- a parameter of the inlined step (``arr = kernel_arr``) or an
+    item of a tuple argument (``M, C, K = bridge``) -- reads the kernel variable itself.
+
+    Why: numba gives every such copy its own reference (an atomic increment and decrement of the
+    array's count), inside the step loop when the step is inlined there.  LLVM's ``refprune`` pass
+    removes a pair only when the decrement follows within 15 basic blocks on every path with no
+    other decrement in between (llvmlite ``custom_passes.cpp``, ``FANOUT_RECURSE_DEPTH``), which a
+    step of hundreds of blocks never meets, so the named steps left ~50 pairs per step (i26step:
+    coupled 1.4-3x slower).  A copy of a variable that is assigned once, outside every loop, is
+    that variable wherever it is read, so the rename changes no value and no arithmetic (the
+    kernels stay bitwise equal); copies of anything else are left alone.
+    """
+
+    _name = "bvi_forward_step_arguments"
+
+    def __init__(self):
+        FunctionPass.__init__(self)
+
+    def run_pass(self, state):
+        blocks = state.func_ir.blocks
+        forward, once = _forwarding(blocks)
+        if not forward:
+            return False
+        to = {name: once[r][2] for name, r in forward.items()}        # the root's own ir.Var
+        for block in blocks.values():
+            for stmt in block.body:
+                if isinstance(stmt, ir.Assign):          # rename what is read, never the target
+                    stmt.value = replace_vars_inner(stmt.value, to)
+                else:
+                    replace_vars_stmt(stmt, to)
+        state.func_ir._definitions = build_definitions(blocks)       # as numba's own passes do
+        return True
+
+
+class KernelCompiler(CompilerBase):
+    """numba's nopython pipeline with :class:`ForwardStepArguments` right after the inlining pass:
+    the ``pipeline_class`` of :func:`run_convoy` and :func:`run_iterative`."""
+
+    def define_pipelines(self):
+        pm = DefaultPassBuilder.define_nopython_pipeline(self.state)
+        pm.add_pass_after(ForwardStepArguments, InlineInlinables)
+        pm.finalize()
+        return [pm]
 
 
 def newmark_constants(dt, beta=0.25, gamma=0.5):
@@ -152,40 +319,27 @@ def run_coupled(bridge, vehicle, axles, v, k, state0, out, blocks=None):
     return run_convoy(bridge, vehicle, blocks, axles, v, k, state0, out)
 
 
-@njit(cache=True)
-def run_convoy(bridge, vehicle, blocks, axles, v, k, state0, out):
-    """Coupled scheme; fills the output arrays, returns (status, step).
+@njit(cache=True, inline="always")
+def coupled_factors(bridge, vehicle, blocks, k):
+    """The constant factors of the coupled step (:func:`coupled_step`), computed once per run.
 
-    The arguments are grouped as in the module docstring: ``bridge = (omega2,
-    cb)``, ``vehicle = (Mv, Cv, Kv, A, kc, cc, Ws)``, ``axles = (phi, dphi,
-    u0, du0)``, the speed ``v``, the Newmark constants ``k``, ``state0 = (X0,
-    Xd0, Xdd0)`` and ``out = (q, qd, qdd, Z, Zd, Zdd, F)``; ``blocks = (dof_lo,
-    dof_hi, adof_lo, adof_hi, axle_lo, axle_hi)`` (int arrays) say which vehicle
-    each DOF and axle belongs to: DOF ``j`` couples to the DOFs ``dof_lo[j]:dof_hi[j]``
-    of its vehicle, axle ``k`` is attached to the DOFs ``adof_lo[k]:adof_hi[k]`` and
-    its vehicle's axles are ``axle_lo[k]:axle_hi[k]`` (vehicles are independent
-    blocks of ``M, C, K``: :meth:`bvi_lib.solve.simulate.Convoy.blocks`).
+    Parameters
+    ----------
+    bridge, vehicle, blocks, k
+        As in :func:`run_convoy`.
 
-    The effective matrix of a step is ``[[D + sum_k phi_k beta_k^T, -sum_k alpha_k phi_k a_k^T],
-    [-sum_k a_k beta_k^T, Kvv]]`` with ``D`` diagonal (bridge), ``Kvv`` constant (vehicles),
-    ``alpha_k = kc_k + a1 cc_k`` and ``beta_k = alpha_k phi_k + v cc_k dphi_k``.  It is solved
-    exactly by eliminating the vehicle DOFs, vehicle by vehicle (constant ``Kvv^-1``, inverted
-    block by block), which leaves the bridge block ``S = D + sum_l u_l beta_l^T`` with
-    ``u_l = phi_l - sum_k alpha_k (a_k . Kvv^-1 a_l) phi_k`` (k over the axles of l's vehicle).
-    With at most as many axles as modes, ``S`` is solved by the Sherman-Morrison-Woodbury
-    formula (an n_axles x n_axles system); with more axles than modes ``S`` itself is
-    assembled and solved (n_modes x n_modes).  Per step this costs
-    O(n_modes n_axles min(n_axles, n_modes) + sum of the vehicles' n_dof^2), linear in the
-    number of vehicles of a convoy, instead of a dense LU of the whole system.
+    Returns
+    -------
+    tuple
+        ``(Dm, Dinv, Kvinv, KA, Gm, alpha)``: the bridge diagonal ``D = omega^2 + a0 + a1 cb`` (n_modes,)
+        and its inverse, ``Kvv^-1`` (n_dof, n_dof) inverted vehicle by vehicle, ``Kvv^-1 a_k``
+        (n_dof, n_axles), ``a_k . Kvv^-1 a_l`` (n_axles, n_axles, zero between vehicles) and
+        ``alpha_k = kc_k + a1 cc_k`` (n_axles,).
     """
     omega2, cb = bridge
     Mv, Cv, Kv, A, kc, cc, Ws = vehicle
     dof_lo, dof_hi, adof_lo, adof_hi, axle_lo, axle_hi = blocks
-    phi, dphi, u0, du0 = axles
-    X0, Xd0, Xdd0 = state0
-    q, qd, qdd, Z, Zd, Zdd, F = out
-    ns, na, nb = phi.shape
-    nv = Mv.shape[0]
+    nv, na = Mv.shape[0], A.shape[0]
     a0, a1 = k[0], k[1]
     Dm = omega2 + a0 + a1 * cb
     Dinv = 1.0 / Dm
@@ -211,103 +365,180 @@ def run_convoy(bridge, vehicle, blocks, axles, v, k, state0, out):
                 s += A[kk, j] * KA[j, l]
             Gm[kk, l] = s
     alpha = kc + a1 * cc
+    return Dm, Dinv, Kvinv, KA, Gm, alpha
+
+
+@njit(cache=True, inline="always")
+def coupled_work(nb, nv, na):
+    """Scratch arrays of :func:`coupled_step` for n_modes ``nb``, n_dof ``nv`` and n_axles ``na``."""
+    return (np.empty(nb), np.empty(nb), np.empty(nv), np.empty(nv), np.empty(nb), np.empty(nv), np.empty(nv),
+            np.empty(nb), np.empty((nb, na)), np.empty((nb, na)), np.empty((na, na)), np.empty(na),
+            np.empty((nb, nb)), np.empty(na), np.empty(na), np.empty(nb), np.empty(nv))
+
+
+@njit(cache=True, inline="always")
+def coupled_step(n, bridge, vehicle, blocks, axles, v, k, factors, state, work):
+    """One step of the coupled scheme, from t_{n-1} to t_n: solve ``M X'' + C(t_n) X' + K(t_n) X = F(t_n)``
+    (total-form Newmark, vehicle DOFs eliminated, the bridge block by Woodbury or directly; the algebra
+    is in :func:`run_convoy`) and move ``state`` there in place.
+
+    Parameters
+    ----------
+    n : int
+        The step reached, >= 1 (the axle tables are read at row n).
+    bridge, vehicle, blocks, axles, v, k
+        As in :func:`run_convoy`.
+    factors : tuple
+        :func:`coupled_factors` of the run.
+    state : tuple of ndarray
+        ``(q, q', q'', Z, Z', Z'')`` at t_{n-1}, shapes (n_modes,) and (n_dof,); overwritten with t_n.
+    work : tuple of ndarray
+        :func:`coupled_work`.
+
+    Returns
+    -------
+    bool
+        True when the new state is finite.
+    """
+    omega2, cb = bridge
+    Mv, Cv, Kv, A, kc, cc, Ws = vehicle
+    dof_lo, dof_hi, adof_lo, adof_hi, axle_lo, axle_hi = blocks
+    phi, dphi, u0, du0 = axles
+    Dm, Dinv, Kvinv, KA, Gm, alpha = factors
+    qn, qdn, qddn, zn, zdn, zddn = state
+    y1b, y2b, y1v, y2v, rb, rv, zc, p, U, B, H, c, S, sk, tk, xb, xv = work
+    na, nb = phi.shape[1], phi.shape[2]
+    nv = Mv.shape[0]
     direct = na > nb
+    history(qn, qdn, qddn, k, y1b, y2b)
+    history(zn, zdn, zddn, k, y1v, y2v)
+    for kk in range(na):
+        s = 0.0
+        for i in range(nb):
+            s += phi[n, kk, i] * y2b[i]
+        sk[kk] = s
+        t = 0.0
+        for j in range(adof_lo[kk], adof_hi[kk]):
+            t += A[kk, j] * y2v[j]
+        tk[kk] = t
+    # right-hand sides (external loads + Newmark history, with C at t_{n+1})
+    for i in range(nb):
+        rb[i] = y1b[i] + cb[i] * y2b[i]
+    for j in range(nv):
+        s = 0.0
+        for l in range(dof_lo[j], dof_hi[j]):
+            s += Mv[j, l] * y1v[l] + Cv[j, l] * y2v[l]
+        rv[j] = s
+    for kk in range(na):
+        ext = kc[kk] * u0[n, kk] + cc[kk] * du0[n, kk]
+        fb = -(ext + Ws[kk]) + cc[kk] * (sk[kk] - tk[kk])
+        for i in range(nb):
+            rb[i] += phi[n, kk, i] * fb
+        fv = ext - cc[kk] * sk[kk]
+        for j in range(adof_lo[kk], adof_hi[kk]):
+            rv[j] += A[kk, j] * fv
+    # eliminate the vehicles: z = Kvv^-1 rv, rb' = rb + sum alpha_k phi_k (a_k . z)
+    for i in range(nv):
+        s = 0.0
+        for j in range(dof_lo[i], dof_hi[i]):
+            s += Kvinv[i, j] * rv[j]
+        zc[i] = s
+    for kk in range(na):
+        s = 0.0
+        for j in range(adof_lo[kk], adof_hi[kk]):
+            s += A[kk, j] * zc[j]
+        for i in range(nb):
+            rb[i] += alpha[kk] * phi[n, kk, i] * s
+    # Schur complement D + U B^T
+    for l in range(na):
+        for i in range(nb):
+            s = phi[n, l, i]
+            for kk in range(axle_lo[l], axle_hi[l]):
+                s -= alpha[kk] * Gm[kk, l] * phi[n, kk, i]
+            U[i, l] = s
+            B[i, l] = alpha[l] * phi[n, l, i] + v * cc[l] * dphi[n, l, i]
+    if direct:                           # more axles than modes: solve S itself
+        for i in range(nb):
+            for j in range(nb):
+                s = Dm[i] if i == j else 0.0
+                for l in range(na):
+                    s += U[i, l] * B[j, l]
+                S[i, j] = s
+            xb[i] = rb[i]
+        _lu_solve(S, xb)
+    else:                                # Woodbury
+        for i in range(nb):
+            p[i] = Dinv[i] * rb[i]
+        for l in range(na):
+            s = 0.0
+            for i in range(nb):
+                s += B[i, l] * p[i]
+            c[l] = s
+            for m in range(na):
+                s = 1.0 if l == m else 0.0
+                for i in range(nb):
+                    s += B[i, l] * Dinv[i] * U[i, m]
+                H[l, m] = s
+        yv = _lu_solve(H, c)
+        for i in range(nb):
+            s = 0.0
+            for l in range(na):
+                s += U[i, l] * yv[l]
+            xb[i] = p[i] - Dinv[i] * s
+    for j in range(nv):
+        xv[j] = zc[j]
+    for kk in range(na):
+        s = 0.0
+        for i in range(nb):
+            s += B[i, kk] * xb[i]          # B[:, k] = beta_k
+        for j in range(adof_lo[kk], adof_hi[kk]):
+            xv[j] += KA[j, kk] * s
+    advance(xb, qn, qdn, qddn, k)
+    advance(xv, zn, zdn, zddn, k)
+    return _finite(qn) and _finite(zn)
+
+
+@njit(cache=True, pipeline_class=KernelCompiler)
+def run_convoy(bridge, vehicle, blocks, axles, v, k, state0, out):
+    """Coupled scheme; fills the output arrays, returns (status, step).
+
+    The arguments are grouped as in the module docstring: ``bridge = (omega2,
+    cb)``, ``vehicle = (Mv, Cv, Kv, A, kc, cc, Ws)``, ``axles = (phi, dphi,
+    u0, du0)``, the speed ``v``, the Newmark constants ``k``, ``state0 = (X0,
+    Xd0, Xdd0)`` and ``out = (q, qd, qdd, Z, Zd, Zdd, F)``; ``blocks = (dof_lo,
+    dof_hi, adof_lo, adof_hi, axle_lo, axle_hi)`` (int arrays) say which vehicle
+    each DOF and axle belongs to: DOF ``j`` couples to the DOFs ``dof_lo[j]:dof_hi[j]``
+    of its vehicle, axle ``k`` is attached to the DOFs ``adof_lo[k]:adof_hi[k]`` and
+    its vehicle's axles are ``axle_lo[k]:axle_hi[k]`` (vehicles are independent
+    blocks of ``M, C, K``: :meth:`bvi_lib.solve.simulate.Convoy.blocks`).
+
+    The effective matrix of a step is ``[[D + sum_k phi_k beta_k^T, -sum_k alpha_k phi_k a_k^T],
+    [-sum_k a_k beta_k^T, Kvv]]`` with ``D`` diagonal (bridge), ``Kvv`` constant (vehicles),
+    ``alpha_k = kc_k + a1 cc_k`` and ``beta_k = alpha_k phi_k + v cc_k dphi_k``.  It is solved
+    exactly by eliminating the vehicle DOFs, vehicle by vehicle (constant ``Kvv^-1``, inverted
+    block by block), which leaves the bridge block ``S = D + sum_l u_l beta_l^T`` with
+    ``u_l = phi_l - sum_k alpha_k (a_k . Kvv^-1 a_l) phi_k`` (k over the axles of l's vehicle).
+    With at most as many axles as modes, ``S`` is solved by the Sherman-Morrison-Woodbury
+    formula (an n_axles x n_axles system); with more axles than modes ``S`` itself is
+    assembled and solved (n_modes x n_modes).  Per step this costs
+    O(n_modes n_axles min(n_axles, n_modes) + sum of the vehicles' n_dof^2), linear in the
+    number of vehicles of a convoy, instead of a dense LU of the whole system.
+    """
+    Mv, Cv, Kv, A, kc, cc, Ws = vehicle
+    dof_lo, dof_hi, adof_lo, adof_hi, axle_lo, axle_hi = blocks
+    phi, dphi, u0, du0 = axles
+    X0, Xd0, Xdd0 = state0
+    q, qd, qdd, Z, Zd, Zdd, F = out
+    ns, na, nb = phi.shape
+    nv = Mv.shape[0]
+    factors = coupled_factors(bridge, vehicle, blocks, k)
     qn = X0[:nb].copy(); qdn = Xd0[:nb].copy(); qddn = Xdd0[:nb].copy()
     zn = X0[nb:].copy(); zdn = Xd0[nb:].copy(); zddn = Xdd0[nb:].copy()
-    y1b = np.empty(nb); y2b = np.empty(nb); y1v = np.empty(nv); y2v = np.empty(nv)
-    rb = np.empty(nb); rv = np.empty(nv); zc = np.empty(nv); p = np.empty(nb)
-    U = np.empty((nb, na)); B = np.empty((nb, na)); H = np.empty((na, na)); c = np.empty(na)
-    S = np.empty((nb, nb))
-    sk = np.empty(na); tk = np.empty(na); xb = np.empty(nb); xv = np.empty(nv)
+    state = (qn, qdn, qddn, zn, zdn, zddn)
+    work = coupled_work(nb, nv, na)
     for n in range(ns):
-        if n > 0:
-            history(qn, qdn, qddn, k, y1b, y2b)
-            history(zn, zdn, zddn, k, y1v, y2v)
-            for kk in range(na):
-                s = 0.0
-                for i in range(nb):
-                    s += phi[n, kk, i] * y2b[i]
-                sk[kk] = s
-                t = 0.0
-                for j in range(adof_lo[kk], adof_hi[kk]):
-                    t += A[kk, j] * y2v[j]
-                tk[kk] = t
-            # right-hand sides (external loads + Newmark history, with C at t_{n+1})
-            for i in range(nb):
-                rb[i] = y1b[i] + cb[i] * y2b[i]
-            for j in range(nv):
-                s = 0.0
-                for l in range(dof_lo[j], dof_hi[j]):
-                    s += Mv[j, l] * y1v[l] + Cv[j, l] * y2v[l]
-                rv[j] = s
-            for kk in range(na):
-                ext = kc[kk] * u0[n, kk] + cc[kk] * du0[n, kk]
-                fb = -(ext + Ws[kk]) + cc[kk] * (sk[kk] - tk[kk])
-                for i in range(nb):
-                    rb[i] += phi[n, kk, i] * fb
-                fv = ext - cc[kk] * sk[kk]
-                for j in range(adof_lo[kk], adof_hi[kk]):
-                    rv[j] += A[kk, j] * fv
-            # eliminate the vehicles: z = Kvv^-1 rv, rb' = rb + sum alpha_k phi_k (a_k . z)
-            for i in range(nv):
-                s = 0.0
-                for j in range(dof_lo[i], dof_hi[i]):
-                    s += Kvinv[i, j] * rv[j]
-                zc[i] = s
-            for kk in range(na):
-                s = 0.0
-                for j in range(adof_lo[kk], adof_hi[kk]):
-                    s += A[kk, j] * zc[j]
-                for i in range(nb):
-                    rb[i] += alpha[kk] * phi[n, kk, i] * s
-            # Schur complement D + U B^T
-            for l in range(na):
-                for i in range(nb):
-                    s = phi[n, l, i]
-                    for kk in range(axle_lo[l], axle_hi[l]):
-                        s -= alpha[kk] * Gm[kk, l] * phi[n, kk, i]
-                    U[i, l] = s
-                    B[i, l] = alpha[l] * phi[n, l, i] + v * cc[l] * dphi[n, l, i]
-            if direct:                           # more axles than modes: solve S itself
-                for i in range(nb):
-                    for j in range(nb):
-                        s = Dm[i] if i == j else 0.0
-                        for l in range(na):
-                            s += U[i, l] * B[j, l]
-                        S[i, j] = s
-                    xb[i] = rb[i]
-                _lu_solve(S, xb)
-            else:                                # Woodbury
-                for i in range(nb):
-                    p[i] = Dinv[i] * rb[i]
-                for l in range(na):
-                    s = 0.0
-                    for i in range(nb):
-                        s += B[i, l] * p[i]
-                    c[l] = s
-                    for m in range(na):
-                        s = 1.0 if l == m else 0.0
-                        for i in range(nb):
-                            s += B[i, l] * Dinv[i] * U[i, m]
-                        H[l, m] = s
-                yv = _lu_solve(H, c)
-                for i in range(nb):
-                    s = 0.0
-                    for l in range(na):
-                        s += U[i, l] * yv[l]
-                    xb[i] = p[i] - Dinv[i] * s
-            for j in range(nv):
-                xv[j] = zc[j]
-            for kk in range(na):
-                s = 0.0
-                for i in range(nb):
-                    s += B[i, kk] * xb[i]          # B[:, k] = beta_k
-                for j in range(adof_lo[kk], adof_hi[kk]):
-                    xv[j] += KA[j, kk] * s
-            advance(xb, qn, qdn, qddn, k)
-            advance(xv, zn, zdn, zddn, k)
-            if not (_finite(qn) and _finite(zn)):
-                return DIVERGED, n
+        if n > 0 and not coupled_step(n, bridge, vehicle, blocks, axles, v, k, factors, state, work):
+            return DIVERGED, n
         _record(n, qn, qdn, qddn, zn, zdn, zddn, phi, dphi, A, kc, cc, Ws, u0, du0, v, q, qd, qdd, Z, Zd, Zdd, F,
                 adof_lo, adof_hi)
     return OK, ns
@@ -474,7 +705,136 @@ def _equilibrium_ok(n, phi, kb, hb, qs, Kveff, A, kc, cc, hv, zs, u, ud, Fk, Fma
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
+def iterative_work(nb, nv, na):
+    """Scratch arrays of :func:`iterative_step` for n_modes ``nb``, n_dof ``nv`` and n_axles ``na``."""
+    return (np.empty(nb), np.empty(nb), np.empty(nb), np.empty(nb), np.empty(nv), np.empty(nv), np.empty(nv),
+            np.empty(nv), np.empty(na), np.empty(na), np.empty(na), np.empty(na), np.empty(na), np.empty(na),
+            np.empty(na), np.empty(na))
+
+
+@njit(cache=True, inline="always")
+def iterative_step(n, bridge, vehicle, axles, v, k, control, state, trial, work):
+    """One step of the iterative scheme, from t_{n-1} to t_n: predictor, then bridge step under the
+    contact forces and vehicle step on the new road until the four tests of :func:`run_iterative` hold.
+
+    Parameters
+    ----------
+    n : int
+        The step reached, >= 1 (the axle tables are read at row n).
+    bridge : tuple
+        ``(kb, cb)``: the effective bridge stiffness ``omega^2 + a0 + a1 cb`` and the modal damping (n_modes,).
+    vehicle : tuple
+        ``(Mv, Cv, Kveff, Kvinv, A, kc, cc, Ws)``: as in :func:`run_iterative`, with the effective
+        vehicle stiffness ``Kveff = Kv + a0 Mv + a1 Cv`` and its inverse in place of ``Kv``.
+    axles, v, k
+        As in :func:`run_iterative`.
+    control : tuple
+        ``(tol, w_floor, q_floor, max_iter)``; ``q_floor = w_floor / max ||phi||``.
+    state : tuple of ndarray
+        ``(q, q', q'', Z, Z', Z'')`` at t_{n-1}, shapes (n_modes,) and (n_dof,); overwritten with t_n
+        when the step converges.
+    trial : tuple of ndarray
+        The iterate, same shapes; holds the accepted state at t_n on return.
+    work : tuple of ndarray
+        :func:`iterative_work`.
+
+    Returns
+    -------
+    status, iterations : int, int
+        OK, DIVERGED or NOT_CONVERGED, and the iterations made.
+    """
+    kb, cb = bridge
+    Mv, Cv, Kveff, Kvinv, A, kc, cc, Ws = vehicle
+    phi, dphi, u0, du0 = axles
+    tol, w_floor, q_floor, max_iter = control
+    qn, qdn, qddn, zn, zdn, zddn = state
+    qj, qdj, qddj, zj, zdj, zddj = trial
+    qold, hb, y1b, y2b, y1v, y2v, hv, rv, w, wold, u, ud, Fk, Fold, Fmag, Fscale = work
+    na, nb = phi.shape[1], phi.shape[2]
+    nv = Mv.shape[0]
+    dt = k[6] + k[7]
+    # Newmark history of the step (constant over the iterations)
+    history(qn, qdn, qddn, k, y1b, y2b)
+    for i in range(nb):
+        hb[i] = y1b[i] + cb[i] * y2b[i]
+    history(zn, zdn, zddn, k, y1v, y2v)
+    for j in range(nv):
+        s = 0.0
+        for l in range(nv):
+            s += Mv[j, l] * y1v[l] + Cv[j, l] * y2v[l]
+        hv[j] = s
+    # predictor: bridge at constant acceleration, vehicle riding on it
+    for i in range(nb):
+        qj[i] = qn[i] + dt * qdn[i] + 0.5 * dt * dt * qddn[i]
+        qdj[i] = qdn[i] + dt * qddn[i]
+    _road(n, phi, dphi, u0, du0, v, qj, qdj, w, u, ud)
+    _vehicle_step(Kvinv, A, kc, cc, hv, u, ud, zn, zdn, zddn, k, rv, zj, zdj, zddj)
+    _contact_forces(A, kc, cc, Ws, zj, zdj, u, ud, Fk, Fmag)
+    converged = False
+    it = 0
+    growth = 0
+    step_prev = np.inf
+    while it < max_iter:
+        it += 1
+        for i in range(nb):
+            qold[i] = qj[i]
+        for kk in range(na):
+            wold[kk] = w[kk]
+            Fold[kk] = Fk[kk]
+        # bridge step under the current contact forces
+        for i in range(nb):
+            s = hb[i]
+            for kk in range(na):
+                s += phi[n, kk, i] * Fk[kk]
+            qj[i] = s / kb[i]
+        _rates(qj, qn, qdn, qddn, k, qdj, qddj)
+        # vehicle step on the new road, and the contact forces it implies
+        _road(n, phi, dphi, u0, du0, v, qj, qdj, w, u, ud)
+        _vehicle_step(Kvinv, A, kc, cc, hv, u, ud, zn, zdn, zddn, k, rv, zj, zdj, zddj)
+        _contact_forces(A, kc, cc, Ws, zj, zdj, u, ud, Fk, Fmag)
+        if not (_finite(qj) and _finite(zj) and _finite(Fk)):
+            return DIVERGED, it
+        # 1. Eq. (2.20) on w under the axles
+        err_w = 0.0
+        for kk in range(na):
+            err_w += ((w[kk] - wold[kk]) / max(abs(w[kk]), w_floor)) ** 2
+        ok = np.sqrt(err_w) < tol
+        # 2. contact forces
+        for kk in range(na):
+            Fscale[kk] = max(abs(Fk[kk]), Ws[kk])
+            if not abs(Fk[kk] - Fold[kk]) <= tol * Fscale[kk] + _ROUNDOFF * Fmag[kk]:
+                ok = False
+        # 3. modal state
+        dq2 = 0.0; q2 = 0.0; step = 0.0
+        for i in range(nb):
+            d = qj[i] - qold[i]
+            dq2 += d * d
+            q2 += qj[i] * qj[i]
+            step += kb[i] * d * d
+        q_ok = np.sqrt(dq2) <= tol * max(np.sqrt(q2), q_floor)
+        # 4. equilibrium of both equations at this state
+        if ok and q_ok and _equilibrium_ok(n, phi, kb, hb, qj, Kveff, A, kc, cc, hv, zj, u, ud,
+                                           Fk, Fmag, Fscale, tol):
+            converged = True
+            break
+        # divergence: the change keeps growing while above the tolerance
+        step = np.sqrt(step)
+        if step > step_prev and not q_ok:
+            growth += 1
+            if growth >= _GROWTH_LIMIT:
+                return DIVERGED, it
+        else:
+            growth = 0
+        step_prev = step
+    if not converged:
+        return NOT_CONVERGED, it
+    _copy(qn, qj); _copy(qdn, qdj); _copy(qddn, qddj)
+    _copy(zn, zj); _copy(zdn, zdj); _copy(zddn, zddj)
+    return OK, it
+
+
+@njit(cache=True, pipeline_class=KernelCompiler)
 def run_iterative(bridge, vehicle, axles, v, k, state0, control, out, iters):
     """Iterative (uncoupled) scheme; returns (status, step).
 
@@ -524,8 +884,7 @@ def run_iterative(bridge, vehicle, axles, v, k, state0, control, out, iters):
     q, qd, qdd, Z, Zd, Zdd, F = out
     ns, na, nb = phi.shape
     nv = Mv.shape[0]
-    a0, a1, g0, g1 = k[0], k[1], k[6], k[7]
-    dt = g0 + g1
+    a0, a1 = k[0], k[1]
     Kveff = Kv + a0 * Mv + a1 * Cv
     Kvinv = np.linalg.inv(Kveff) if nv > 0 else np.zeros((0, 0))
     kb = omega2 + a0 + a1 * cb
@@ -540,94 +899,21 @@ def run_iterative(bridge, vehicle, axles, v, k, state0, control, out, iters):
     adof_lo = np.zeros(na, dtype=np.int64); adof_hi = np.full(na, nv, dtype=np.int64)
     qn = X0[:nb].copy(); qdn = Xd0[:nb].copy(); qddn = Xdd0[:nb].copy()
     zn = X0[nb:].copy(); zdn = Xd0[nb:].copy(); zddn = Xdd0[nb:].copy()
-    qj = np.empty(nb); qdj = np.empty(nb); qddj = np.empty(nb); qold = np.empty(nb); hb = np.empty(nb)
-    y1b = np.empty(nb); y2b = np.empty(nb); y1v = np.empty(nv); y2v = np.empty(nv)
-    zj = np.empty(nv); zdj = np.empty(nv); zddj = np.empty(nv); hv = np.empty(nv); rv = np.empty(nv)
-    w = np.empty(na); wold = np.empty(na); u = np.empty(na); ud = np.empty(na)
-    Fk = np.empty(na); Fold = np.empty(na); Fmag = np.empty(na); Fscale = np.empty(na)
+    qj = np.empty(nb); qdj = np.empty(nb); qddj = np.empty(nb)
+    zj = np.empty(nv); zdj = np.empty(nv); zddj = np.empty(nv)
+    state = (qn, qdn, qddn, zn, zdn, zddn)
+    trial = (qj, qdj, qddj, zj, zdj, zddj)
+    work = iterative_work(nb, nv, na)
     for n in range(ns):
         if n == 0:
             _copy(qj, qn); _copy(qdj, qdn); _copy(qddj, qddn)
             _copy(zj, zn); _copy(zdj, zdn); _copy(zddj, zddn)
             it = 0
         else:
-            # Newmark history of the step (constant over the iterations)
-            history(qn, qdn, qddn, k, y1b, y2b)
-            for i in range(nb):
-                hb[i] = y1b[i] + cb[i] * y2b[i]
-            history(zn, zdn, zddn, k, y1v, y2v)
-            for j in range(nv):
-                s = 0.0
-                for l in range(nv):
-                    s += Mv[j, l] * y1v[l] + Cv[j, l] * y2v[l]
-                hv[j] = s
-            # predictor: bridge at constant acceleration, vehicle riding on it
-            for i in range(nb):
-                qj[i] = qn[i] + dt * qdn[i] + 0.5 * dt * dt * qddn[i]
-                qdj[i] = qdn[i] + dt * qddn[i]
-            _road(n, phi, dphi, u0, du0, v, qj, qdj, w, u, ud)
-            _vehicle_step(Kvinv, A, kc, cc, hv, u, ud, zn, zdn, zddn, k, rv, zj, zdj, zddj)
-            _contact_forces(A, kc, cc, Ws, zj, zdj, u, ud, Fk, Fmag)
-            converged = False
-            it = 0
-            growth = 0
-            step_prev = np.inf
-            while it < max_iter:
-                it += 1
-                for i in range(nb):
-                    qold[i] = qj[i]
-                for kk in range(na):
-                    wold[kk] = w[kk]
-                    Fold[kk] = Fk[kk]
-                # bridge step under the current contact forces
-                for i in range(nb):
-                    s = hb[i]
-                    for kk in range(na):
-                        s += phi[n, kk, i] * Fk[kk]
-                    qj[i] = s / kb[i]
-                _rates(qj, qn, qdn, qddn, k, qdj, qddj)
-                # vehicle step on the new road, and the contact forces it implies
-                _road(n, phi, dphi, u0, du0, v, qj, qdj, w, u, ud)
-                _vehicle_step(Kvinv, A, kc, cc, hv, u, ud, zn, zdn, zddn, k, rv, zj, zdj, zddj)
-                _contact_forces(A, kc, cc, Ws, zj, zdj, u, ud, Fk, Fmag)
-                if not (_finite(qj) and _finite(zj) and _finite(Fk)):
-                    return DIVERGED, n
-                # 1. Eq. (2.20) on w under the axles
-                err_w = 0.0
-                for kk in range(na):
-                    err_w += ((w[kk] - wold[kk]) / max(abs(w[kk]), w_floor)) ** 2
-                ok = np.sqrt(err_w) < tol
-                # 2. contact forces
-                for kk in range(na):
-                    Fscale[kk] = max(abs(Fk[kk]), Ws[kk])
-                    if not abs(Fk[kk] - Fold[kk]) <= tol * Fscale[kk] + _ROUNDOFF * Fmag[kk]:
-                        ok = False
-                # 3. modal state
-                dq2 = 0.0; q2 = 0.0; step = 0.0
-                for i in range(nb):
-                    d = qj[i] - qold[i]
-                    dq2 += d * d
-                    q2 += qj[i] * qj[i]
-                    step += kb[i] * d * d
-                q_ok = np.sqrt(dq2) <= tol * max(np.sqrt(q2), q_floor)
-                # 4. equilibrium of both equations at this state
-                if ok and q_ok and _equilibrium_ok(n, phi, kb, hb, qj, Kveff, A, kc, cc, hv, zj, u, ud,
-                                                   Fk, Fmag, Fscale, tol):
-                    converged = True
-                    break
-                # divergence: the change keeps growing while above the tolerance
-                step = np.sqrt(step)
-                if step > step_prev and not q_ok:
-                    growth += 1
-                    if growth >= _GROWTH_LIMIT:
-                        return DIVERGED, n
-                else:
-                    growth = 0
-                step_prev = step
-            if not converged:
-                return NOT_CONVERGED, n
-            _copy(qn, qj); _copy(qdn, qdj); _copy(qddn, qddj)
-            _copy(zn, zj); _copy(zdn, zdj); _copy(zddn, zddj)
+            status, it = iterative_step(n, (kb, cb), (Mv, Cv, Kveff, Kvinv, A, kc, cc, Ws), axles, v, k,
+                                        (tol, w_floor, q_floor, max_iter), state, trial, work)
+            if status != OK:
+                return status, n
         iters[n] = it
         _record(n, qj, qdj, qddj, zj, zdj, zddj, phi, dphi, A, kc, cc, Ws, u0, du0, v, q, qd, qdd, Z, Zd, Zdd, F,
                 adof_lo, adof_hi)
