@@ -30,8 +30,13 @@ vehicle
     ``kc = 2``, ``cc = 1/2`` on the road ``u_1 = 1``, ``u'_1 = 2``: the load is
     ``kc u + cc u' = 3``.
 """
+import re
+
 import numpy as np
 import pytest
+from numba import njit
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import connected_components
 
 from bvi_lib.solve import newmark
 
@@ -166,3 +171,61 @@ def test_kernels_with_named_steps_are_bitwise_the_inline_kernels(case):
     for f in ("q", "qd", "qdd", "Z", "Zd", "Zdd"):
         h.update(np.ascontiguousarray(getattr(res, f)).tobytes())
     assert h.hexdigest()[:32] == BEFORE_NAMED_STEPS[case]
+
+
+def _step_loop_refcounts(kernel, name):
+    """``(increfs, decrefs)``: the NRT reference-count calls in the largest cycle of the control-flow
+    graph of the compiled `kernel`'s LLVM function (the loop over the time steps, which holds the
+    inlined step)."""
+    ir = kernel.inspect_llvm(kernel.signatures[0])
+    fn = next(f for f in re.split(r"\n(?=define )", ir)
+              if f.startswith("define") and name in f.split("\n", 1)[0] and "cpython" not in f.split("\n", 1)[0])
+    blocks, current = {"": []}, ""
+    for line in fn.split("\n")[1:]:
+        label = re.match(r"^([\w.\-]+):", line)
+        if label:
+            current = label.group(1)
+            blocks[current] = []
+        else:
+            blocks[current].append(line)
+    index = {b: i for i, b in enumerate(blocks)}
+    edges = [(index[b], index[t]) for b, lines in blocks.items() for line in lines
+             if re.match(r"\s+(br|switch) ", line) for t in re.findall(r"label %([\w.\-]+)", line)]
+    graph = csr_matrix((np.ones(len(edges)), tuple(zip(*edges))), shape=(len(blocks), len(blocks)))
+    _, component = connected_components(graph, directed=True, connection="strong")
+    loop = np.bincount(component).argmax()
+    body = "\n".join("\n".join(lines) for b, lines in blocks.items() if component[index[b]] == loop)
+    return body.count("@NRT_incref("), body.count("@NRT_decref(")
+
+
+def _kernel_arguments(kernel):
+    """Arguments of `kernel` for two steps of the bridge-posed oscillator (fresh outputs)."""
+    bridge, vehicle, axles, _ = _oscillator("bridge")
+    state0 = (np.array([0.0]), np.array([1.0]), np.array([-1.0]))
+    out = tuple(np.zeros((2, 1)) for _ in range(3)) + tuple(np.zeros((2, 0)) for _ in range(3)) + (np.zeros((2, 1)),)
+    k = newmark.newmark_constants(DT)
+    if kernel == "run_convoy":
+        return bridge, vehicle, newmark.one_vehicle(0, 1), axles, 0.0, k, state0, out
+    return bridge, vehicle, axles, 0.0, k, state0, (1e-10, 1e-12, 50), out, np.zeros(2, dtype=np.int64)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("kernel", ["run_convoy", "run_iterative"])
+def test_the_step_loops_count_no_references(kernel):
+    """Structure, not timing: compiled with :class:`newmark.KernelCompiler` (the kernels' pipeline), the
+    loop over the steps holds no NRT_incref/NRT_decref call -- the inlined step reads the kernel's own
+    arrays (:class:`newmark.ForwardStepArguments`).  Compiled from the same source by numba's default
+    pipeline, it holds one pair per array the step copies (i26step measured the coupled kernel 1.4-3x
+    slower for them), so the test fails if the pass stops forwarding.  Both compilations give the
+    hand-computed step (x_1 = 11/24, module docstring)."""
+    counts = {}
+    for label, compiled in (("forwarded", njit(pipeline_class=newmark.KernelCompiler)), ("default", njit)):
+        args = _kernel_arguments(kernel)
+        k = compiled(getattr(newmark, kernel).py_func)
+        assert k(*args) == (newmark.OK, 2)
+        q = args[-1][0] if kernel == "run_convoy" else args[-2][0]
+        np.testing.assert_allclose(q[:, 0], [0.0, X1], rtol=1e-13)
+        counts[label] = _step_loop_refcounts(k, kernel)
+    print(counts)
+    assert counts["forwarded"] == (0, 0)
+    assert counts["default"][0] >= 10

@@ -49,22 +49,23 @@ hand-computed one-DOF step in ``tests/test_newmark_step.py``).  All compiled cod
 in this one module on purpose: numba's disk cache is keyed on the source file of the
 kernel only, so a step function moved to another module could change while the kernel
 loaded from the cache kept the old, inlined step (checked with numba 0.68.1: editing an
-``inline="always"`` callee in a second file left the cached caller's result unchanged).
-Open: naming the steps costs time.  Kernels alone, interleaved in one process on the same
-arguments (Chapter 3 bridge, 10 modes, quarter car, 12001 steps at dt = 1e-4; 2-core Xeon
-2.60 GHz, shared), best of 10-15: coupled 5.7 ms inline -> 21.9 ms named at load 2.3-4.7
-(i23step), 20.0 -> 59.9 ms at load 4-14; 9-car convoy (direct solve) 22.5 -> 33.9 ms;
-iterative 48.4 -> 69.9 ms; results bitwise equal.  Diagnosis so far (i26step): the inlined
-step holds its own references to the ~50 arrays it is given, so every step adds an
-incref/decref pair per array unless LLVM's ``refprune`` removes it; the IR of the named
-coupled kernel keeps ~50 increfs in one block of the step loop (the inline kernel: none
-there).  On small kernels refprune is stopped by a decrement it cannot pair between the
-two: a division that may raise ``ZeroDivisionError`` (``error_model="python"``, 634 ms
-against 119 ms with ``error_model="numpy"`` per 1e6 steps), and an array whose last use is
-inside one branch of an ``if`` (450 ms against 110 ms when the branch is replaced by loops
-that run zero times).  Removing both from the real steps (and the early returns and ``and``
-short-circuits) kept the results bitwise but did not remove the slowdown, so a further
-cause is open.
+``inline="always"`` callee in a second file left the cached caller's result unchanged;
+the same holds for the compiler pass below, which is why it lives here too).
+
+Reference counts: numba gives every copy of an array its own reference.  Inlining a step
+copies each array it is given (``phi = kernel_phi`` for a parameter, ``M, C, K = bridge``
+for a tuple), inside the step loop, and LLVM's ``refprune`` removes an incref/decref pair
+only when no other decref lies between the two and the decref post-dominates the incref or
+follows within 15 basic blocks on every path, which the copies of a step of hundreds of
+blocks never meet: the named steps alone kept ~44 increfs per step in the coupled kernel
+and were 1.4-3x slower (branch i26step).  The kernels are therefore compiled with
+:class:`KernelCompiler`, numba's pipeline plus :class:`ForwardStepArguments`, which makes
+the inlined step read the kernel's own arrays: no reference count is left in either step
+loop (``tests/test_newmark_step.py`` checks the compiled IR).  Kernels alone, interleaved
+in one process on the same arguments, best of 40 (2-core Xeon 2.60 GHz, load 7-10), inline
+bodies before -> named steps: coupled quarter car (10 modes, 12001 steps) 3.29 -> 3.05 ms,
+9-car convoy (direct solve, 4 modes) 3.14 -> 3.19 ms, iterative quarter car 12.1 -> 7.6 ms
+(that kernel had 31 increfs per step before); results bitwise equal.
 
 Newmark constants: ``gamma = 1/2``, ``beta = 1/4`` (average acceleration),
 total (not incremental) form, so time-varying matrices are exact at
@@ -183,9 +184,10 @@ class ForwardStepArguments(FunctionPass):
 
     Why: numba gives every such copy its own reference (an atomic increment and decrement of the
     array's count), inside the step loop when the step is inlined there.  LLVM's ``refprune`` pass
-    removes a pair only when the decrement follows within 15 basic blocks on every path with no
-    other decrement in between (llvmlite ``custom_passes.cpp``, ``FANOUT_RECURSE_DEPTH``), which a
-    step of hundreds of blocks never meets, so the named steps left ~50 pairs per step (i26step:
+    removes a pair only when no other decrement lies between the two and the decrement either
+    post-dominates the increment or follows within 15 basic blocks on every path (llvmlite
+    ``custom_passes.cpp``); the ~44 copies of a step of hundreds of blocks, each dying in its own
+    place, never meet that, so the named steps kept ~44 pairs per step (i26step:
     coupled 1.4-3x slower).  A copy of a variable that is assigned once, outside every loop, is
     that variable wherever it is read, so the rename changes no value and no arithmetic (the
     kernels stay bitwise equal); copies of anything else are left alone.
@@ -262,8 +264,10 @@ def _lu_solve(A, b):
 
 @njit(cache=True, inline="always")
 def _finite(x):
-    for v in x:
-        if not np.isfinite(v):
+    """True when every entry of the 1-D array x is finite (an index loop: iterating over the
+    array itself holds a reference to it, counted at every step)."""
+    for i in range(x.size):
+        if not np.isfinite(x[i]):
             return False
     return True
 
@@ -479,11 +483,11 @@ def coupled_step(n, bridge, vehicle, blocks, axles, v, k, factors, state, work):
                 for i in range(nb):
                     s += B[i, l] * Dinv[i] * U[i, m]
                 H[l, m] = s
-        yv = _lu_solve(H, c)
+        _lu_solve(H, c)                  # c becomes y = H^-1 c, in place
         for i in range(nb):
             s = 0.0
             for l in range(na):
-                s += U[i, l] * yv[l]
+                s += U[i, l] * c[l]
             xb[i] = p[i] - Dinv[i] * s
     for j in range(nv):
         xv[j] = zc[j]
