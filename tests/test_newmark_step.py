@@ -229,3 +229,41 @@ def test_the_step_loops_count_no_references(kernel):
     print(counts)
     assert counts["forwarded"] == (0, 0)
     assert counts["default"][0] >= 10
+
+
+@njit(inline="always")
+def _add_products(pair, out):
+    a, b = pair
+    for i in range(out.size):
+        out[i] += a[i] * b[i]
+
+
+def _rebinding_kernel(x, y, ns):
+    out = np.zeros(x.size)
+    arrays = (x, y)
+    for n in range(ns):
+        if n % 2 == 0:                  # a different array every other step: a copy that must not be forwarded
+            a = x
+        else:
+            a = y
+        _add_products((a, y), out)
+        b = arrays[n % 2]               # assigned once, but anew at every step ...
+        if n == 0:
+            first = b                   # ... so this copy of step 0 is not b at the later steps
+        _add_products((first, y), out)
+    fixed = (x, x)                      # built once outside the loop: its items are forwarded
+    for n in range(ns):
+        _add_products(fixed, out)
+    return out
+
+
+def test_forwarding_leaves_arrays_rebound_in_the_loop_alone():
+    """ForwardStepArguments replaces only copies of variables assigned once outside every loop: an
+    array chosen anew at every step keeps its per-step value.  Reference: the closed form
+    sum_n (a_n + x) y + ns x^2 (a_n = x for even n, y for odd; ``first`` stays x), and the same function
+    compiled by numba's default pipeline (bitwise)."""
+    x, y, ns = np.array([1.0, 2.0, -3.0]), np.array([0.5, -1.0, 4.0]), 5
+    expected = 3 * x * y + 2 * y * y + ns * x * y + ns * x * x
+    forwarded = njit(pipeline_class=newmark.KernelCompiler)(_rebinding_kernel)(x, y, ns)
+    np.testing.assert_allclose(forwarded, expected, rtol=1e-15)
+    np.testing.assert_array_equal(forwarded, njit(_rebinding_kernel)(x, y, ns))

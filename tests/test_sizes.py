@@ -24,9 +24,9 @@ KERNELS: dict = {}
 #: Modules exempt from both limits, each with its reason.  An entry that no longer
 #: exceeds a limit fails test_allow_list_is_not_stale, so the list cannot silently excuse a module.
 BEING_SPLIT = {
-    # the compiled kernels (634 lines, 2 kernels of ~158 lines): numba's disk cache keys a kernel on its own
-    # file only, so a step function moved to another file could change without the cached kernel noticing;
-    # named step functions (branch i26step) were bitwise equal but 1.4-3x slower, so not merged (issue 23)
+    # the compiled kernels, their named steps and their compiler pass (924 lines): numba's disk cache keys a
+    # kernel on its own file only, so a step function or the pass moved to another file could change without
+    # the cached kernel noticing (issue 23; newmark's module docstring)
     "solve/newmark.py",
 }
 
