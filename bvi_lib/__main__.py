@@ -33,6 +33,8 @@ def _parser() -> tuple:
     srv.add_argument("--port", type=int, default=8866, help="port (default 8866)")
     srv.add_argument("--ip", default="127.0.0.1", help="address to bind (default 127.0.0.1, this machine only)")
     srv.add_argument("--pool", type=int, default=None, help="preheated kernels kept ready (default: voila.json, 4)")
+    srv.add_argument("--class-size", type=int, default=None,
+                     help="a class: pool of this many + 2 kernels, refilled after an hour (--pool/--fill-delay override)")
     srv.add_argument("--fill-delay", type=float, default=None,
                      help="seconds before a taken kernel is replaced (default: voila.json, 1; a class: past the lesson)")
     return parser, rep, api
@@ -54,7 +56,7 @@ def main(argv=None) -> int:
     if args.command == "serve":
         from .app.serve import serve
 
-        serve(args.port, args.ip, args.pool, args.fill_delay)
+        serve(args.port, args.ip, args.pool, args.fill_delay, args.class_size)
         return 0
     from .app.bench import main as bench
 

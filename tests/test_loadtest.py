@@ -58,11 +58,14 @@ def test_loadtest_bounds_are_enforced():
 @pytest.mark.slow
 @pytest.mark.skipif(not Path(loadtest.browser_panels.CHROMIUM).exists(), reason="needs /usr/bin/chromium")
 def test_loadtest_small_reports_numbers_and_stops_its_server(capsys, tmp_path):
-    """Two students for 20 s on a pool of 2, and one headless Chromium page: every page renders its three panel
+    """Two students for 20 s on a pool of 2 refilled only after an hour, and one headless Chromium page: five
+    visits on two heated kernels, so three take a refill slot still sleeping, which bvi_lib.app.voila_pool starts
+    at once (plain Voila would keep them waiting the hour: the pages would time out).  Every page renders its three panel
     images (websocket students: the control comm's states; the browser: three <img> in the page), every move
     redraws, the tool reports first renders, redraw times and memory samples, and afterwards the server and all
     its kernels are gone.  No timing is asserted (a shared machine): the numbers are printed."""
-    res = loadtest.run(students=2, duration=20.0, interval=3.0, pool=2, pool_wait=10.0, browser=True, log_dir=tmp_path)
+    res = loadtest.run(students=2, duration=20.0, interval=3.0, pool=2, fill_delay=3600.0, pool_wait=10.0,
+                       browser=True, log_dir=tmp_path)
     with capsys.disabled():
         print("\n" + res.summary())
     assert not res.errors, res.errors
@@ -156,3 +159,77 @@ def test_bench_dashboard_section_prints_every_figure(monkeypatch, capsys):
     for text in ("12.34 s", "0.56 s", "1.78 s", "0.25", "90 / 1234 MB", "errors: none", "load average 1.00 2.00 3.00",
                  "load average 4.00 5.00 6.00", "--students 20", "cores"):
         assert text in out, (text, out)
+
+
+def test_voila_pool_wakes_the_slot_a_visitor_takes_and_leaves_the_others_asleep():
+    """bvi_lib.app.voila_pool on a stand-in of Voila's preheating manager (its pool of slots that sleep
+    fill_delay before starting a kernel): the slot handed out starts at once, the next one keeps sleeping;
+    with preheating off the factory's class is returned untouched."""
+    import asyncio
+    import time
+
+    from bvi_lib.app import voila_pool
+
+    started = []
+
+    async def kernel(name):
+        started.append(name)
+        return name
+
+    def factory(preheat):
+        class Manager:
+            def __init__(self):
+                self._pools = {"nb": [asyncio.ensure_future(voila_pool.wait_before(3600.0, kernel(f"k{i}")))
+                                      for i in range(2)]}
+
+            async def get_rendered_notebook(self, notebook_name):
+                """Voila's docstring."""
+                return await self._pools[notebook_name].pop(0)
+
+        if not preheat:
+            del Manager.get_rendered_notebook
+        return Manager
+
+    async def go():
+        manager = voila_pool.patched_factory(factory)(True)()
+        await asyncio.sleep(0.05)                               # both slots asleep
+        t0 = time.monotonic()
+        got = await asyncio.wait_for(manager.get_rendered_notebook("nb"), 5.0)
+        waited = time.monotonic() - t0
+        await asyncio.sleep(0.05)
+        left = manager._pools["nb"][0]
+        asleep = not left.done() and started == ["k0"]
+        left.cancel()
+        with pytest.raises(asyncio.CancelledError):
+            await left
+        return got, waited, asleep
+
+    got, waited, asleep = asyncio.run(go())
+    assert got == "k0" and waited < 5.0 and asleep
+    plain = factory(False)
+    assert voila_pool.patched_factory(lambda preheat: plain)(False) is plain
+    assert voila_pool.wake(object()) is False
+
+
+def test_voila_pool_installs_on_the_pinned_voila_and_serve_uses_it(monkeypatch):
+    import voila.app as app
+    import voila.voila_kernel_manager as vkm
+
+    from bvi_lib.app import voila_pool
+
+    monkeypatch.setattr(vkm, "wait_before", vkm.wait_before)
+    monkeypatch.setattr(app, "voila_kernel_manager_factory", app.voila_kernel_manager_factory)
+    voila_pool.install()
+    assert vkm.wait_before is voila_pool.wait_before
+    assert "bvi_lib.app.voila_pool" in serve.voila_command()
+    monkeypatch.delattr(vkm, "wait_before")
+    with pytest.raises(RuntimeError, match="wait_before"):
+        voila_pool.install()
+
+
+def test_class_recipe_pool_and_delay():
+    assert serve.class_settings(20) == (22, serve.CLASS_FILL_DELAY) and serve.CLASS_FILL_DELAY >= 3600
+    with pytest.raises(ValueError, match="class_size"):
+        serve.class_settings(0)
+    with pytest.raises(ValueError, match="recipe"):
+        loadtest.run(students=1, recipe="plain")

@@ -1,15 +1,19 @@
 """Load test of the dashboard served for a class: N simulated students moving controls (opt-in).
 
     python3 tools/loadtest.py                           # 20 students, 2 minutes, a move every ~3 s each
+    python3 tools/loadtest.py --voila-json              # the same on voila.json's pool of 4 refilled at once
     python3 tools/loadtest.py --students 5 --duration 30 --json /tmp/load.json
     python3 tools/loadtest.py --students 0 --browser    # first renders only, and one Chromium page
 
 What it does
 ------------
 - copies ``notebooks/`` and ``voila.json`` to a temporary folder and serves
-  the dashboard from there with the command of ``python3 -m bvi_lib serve``
-  (:func:`bvi_lib.app.serve.voila_command`: Voilà, preheated kernels) on
-  127.0.0.1 and a free port, as its own process group; the server (and its
+  the dashboard from there with the command of ``python3 -m bvi_lib serve
+  --class-size N`` (:func:`bvi_lib.app.serve.voila_command`: Voilà, preheated
+  kernels, a pool of the students plus the warm-up visits refilled after an
+  hour; ``--voila-json``: that file's pool and refills) on
+  127.0.0.1 and a free port, as its own process group; the students arrive
+  once Voilà has logged the pool filled; the server (and its
   kernels) is stopped by its own pid whatever happens, and the report says
   whether it is gone;
 - one warm-up visit (the server's first: it waits for the pool's first
@@ -541,7 +545,7 @@ async def _later(delay: float, coro):
 
 def run(students: int = 20, duration: float = 120.0, interval: float = 3.0, ramp: float | None = None,
         pool: int | None = None, seed: int = 2026, startup_timeout: float = 600.0, pool_wait: float = 20.0,
-        log_dir=None, browser: bool = False, fill_delay: float | None = None) -> LoadResult:
+        log_dir=None, browser: bool = False, fill_delay: float | None = None, recipe: str = "class") -> LoadResult:
     """Serve the dashboard, drive it with `students` protocol clients, stop the server (module docstring).
 
     Parameters
@@ -555,7 +559,7 @@ def run(students: int = 20, duration: float = 120.0, interval: float = 3.0, ramp
     ramp : float, optional
         Students arrive evenly over this many seconds (default: a quarter of `duration`).
     pool : int, optional
-        Preheated kernels (default: ``voila.json``'s).
+        Preheated kernels (default: `recipe`'s).
     startup_timeout : float
         Longest wait for a page (the cold start included).
     pool_wait : float
@@ -565,14 +569,23 @@ def run(students: int = 20, duration: float = 120.0, interval: float = 3.0, ramp
     browser : bool
         After the two warm-up visits, also open the dashboard in headless Chromium (:func:`browser_visit`).
     fill_delay : float, optional
-        Voila's refill delay (:func:`bvi_lib.app.serve.voila_command`); given, the students arrive only once
-        Voila has logged the pool filled (a class served with ``--pool N --fill-delay``: give a pool of the
-        students plus the two warm-up visits, and the browser's).
+        Voila's refill delay (:func:`bvi_lib.app.serve.voila_command`; default: `recipe`'s); given, the
+        students arrive only once Voila has logged the pool filled.
+    recipe : {"class", "voila.json"}
+        ``"class"`` (default): the server as ``serve --class-size`` runs it for these students
+        (:func:`bvi_lib.app.serve.class_settings`: a kernel each plus two, the warm-up visits' and the
+        browser's, refilled after an hour); ``"voila.json"``: that file's pool and 1 s refills.
     """
     from bvi_lib.infra.checks import check_int, check_real
-    from bvi_lib.app.serve import voila_command
+    from bvi_lib.app.serve import class_settings, voila_command
 
     students = check_int("students", students, 0, MAX_STUDENTS)
+    if recipe not in ("class", "voila.json"):
+        raise ValueError(f"recipe must be 'class' or 'voila.json', got {recipe!r}")
+    if recipe == "class":
+        class_pool, class_delay = class_settings(max(1, students) + browser)
+        pool = class_pool if pool is None else pool
+        fill_delay = class_delay if fill_delay is None else fill_delay
     duration = check_real("duration", duration, 1.0, MAX_DURATION)
     interval = check_real("interval", interval, 0.2, 600.0)
     ramp = duration / 4 if ramp is None else check_real("ramp", ramp, 0.0, MAX_DURATION)
@@ -661,9 +674,13 @@ def main(argv=None) -> int:
     ap.add_argument("--duration", type=float, default=120.0, help="seconds each student moves controls, from its panels shown (default 120)")
     ap.add_argument("--interval", type=float, default=3.0, help="mean seconds between moves of a student (default 3)")
     ap.add_argument("--ramp", type=float, default=None, help="students arrive over this many s (default duration/4)")
-    ap.add_argument("--pool", type=int, default=None, help="preheated kernels (default: voila.json)")
+    ap.add_argument("--pool", type=int, default=None,
+                    help="preheated kernels (default: the class recipe, students + 2; --voila-json: voila.json's)")
+    ap.add_argument("--voila-json", action="store_true",
+                    help="serve with voila.json's pool and refill delay instead of the class recipe (serve --class-size)")
     ap.add_argument("--fill-delay", type=float, default=None,
-                    help="Voila's refill delay in s (default: voila.json); given, students arrive once the pool is filled")
+                    help="Voila's refill delay in s (default: the class recipe, 3600; --voila-json: voila.json's); "
+                         "given, students arrive once the pool is filled")
     ap.add_argument("--seed", type=int, default=2026, help="seed of the students' choices and pauses")
     ap.add_argument("--json", default=None, help="also write the measurements to this file")
     ap.add_argument("--browser", action="store_true",
@@ -672,7 +689,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     signal.signal(signal.SIGTERM, _interrupt)     # `timeout`, `kill`: stop the server and kernels as Ctrl-C does
     res = run(args.students, args.duration, args.interval, args.ramp, args.pool, args.seed, log_dir=args.log_dir,
-              browser=args.browser, fill_delay=args.fill_delay)
+              browser=args.browser, fill_delay=args.fill_delay, recipe="voila.json" if args.voila_json else "class")
     print(res.summary())
     if args.json:
         Path(args.json).write_text(json.dumps(asdict(res), indent=1))

@@ -39,7 +39,7 @@ def dashboard_section(browser: bool | None = None) -> None:
         return
     if browser is None:
         browser = Path(loadtest.browser_panels.CHROMIUM).exists()
-    res = loadtest.run(students=0, duration=1.0, pool=2, browser=browser)
+    res = loadtest.run(students=0, duration=1.0, pool=2, browser=browser, recipe="voila.json")   # refills behind
     print(f"  {'fresh server, first visit (cold)':<48} {res.cold_first_render_s:8.2f} s")
     print(f"  {'second visit, after that warm-up (goal <= 3 s)':<48} {res.warm_first_render_s:8.2f} s")
     if browser:

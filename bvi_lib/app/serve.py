@@ -21,7 +21,12 @@ replacement started).  With the default 1 s every arriving student starts a
 notebook execution beside the others' redraws, which on 2 cores is what made
 the redraws slow (``tools/loadtest.py``: p95 3.7 s for 20 students on a pool
 of 4, 7.3 s on a pool of 20 refilling at once).  Held back past the lesson,
-the kernels only redraw.  The initial fill is never delayed.
+the kernels only redraw.  The initial fill is never delayed.  Voilà itself
+would make a visitor who comes after the heated kernels are gone wait out
+the whole delay; the server is therefore Voilà's command line run by
+:mod:`bvi_lib.app.voila_pool`, where such a visitor's kernel starts at once.
+``--class-size N`` is that recipe: a pool of ``N + 2`` (the teacher's pages)
+and :data:`CLASS_FILL_DELAY`.
 
 The settings are ``voila.json`` at the repository root (read by Voilà from its
 working folder, so ``python3 -m voila notebooks/dashboard.ipynb`` run there uses
@@ -47,7 +52,7 @@ kernels).  ``tools/loadtest.py`` measures it with simulated students.
 
     python3 -m bvi_lib serve                    # http://127.0.0.1:8866/, pool of 4
     python3 -m bvi_lib serve --pool 8 --port 8900
-    python3 -m bvi_lib serve --pool 22 --fill-delay 3600   # a class of 20: wait for 'is filled', then open
+    python3 -m bvi_lib serve --class-size 20    # pool 22, refills after an hour: open it once Voila logs 'is filled'
     python3 -m bvi_lib serve --ip 0.0.0.0       # the class network: anyone who reaches it may use it
 """
 from __future__ import annotations
@@ -70,6 +75,20 @@ DEFAULT_PORT = 8866
 #: spin while they wait for a core (:mod:`bvi_lib.infra.blas`), which made 22 kernels executing the
 #: dashboard at once fight for the 2 cores.
 KERNEL_ENVIRON = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+
+
+#: Refill delay of the class recipe (s): past a lesson, so the kernels only redraw while it lasts.
+CLASS_FILL_DELAY = 3600.0
+
+#: Pool beyond the class size in the class recipe: the teacher's pages.
+CLASS_EXTRA = 2
+
+
+def class_settings(students: int) -> tuple:
+    """``(pool, fill_delay)`` of the class recipe for `students` (1-62): a kernel each plus
+    :data:`CLASS_EXTRA`, refilled after :data:`CLASS_FILL_DELAY` (module docstring)."""
+    students = check_int("class_size", students, 1, 64 - CLASS_EXTRA)
+    return students + CLASS_EXTRA, CLASS_FILL_DELAY
 
 
 def server_environment(base=None) -> dict:
@@ -103,7 +122,7 @@ def voila_command(port: int = DEFAULT_PORT, ip: str = "127.0.0.1", pool: int | N
         ipaddress.ip_address(ip)
     except ValueError:
         raise ValueError(f"ip must be an IP address such as 127.0.0.1, got {ip!r}") from None
-    cmd = [python, "-m", "voila", notebook, "--no-browser", f"--port={port}", f"--Voila.ip={ip}"]
+    cmd = [python, "-m", "bvi_lib.app.voila_pool", notebook, "--no-browser", f"--port={port}", f"--Voila.ip={ip}"]
     if pool is not None:
         cmd.append(f"--VoilaConfiguration.default_pool_size={check_int('pool', pool, 1, 64)}")
     if fill_delay is not None:
@@ -112,8 +131,14 @@ def voila_command(port: int = DEFAULT_PORT, ip: str = "127.0.0.1", pool: int | N
 
 
 def serve(port: int = DEFAULT_PORT, ip: str = "127.0.0.1", pool: int | None = None,
-          fill_delay: float | None = None) -> None:
-    """Replace this process by Voilà serving the dashboard from the repository root (never returns)."""
+          fill_delay: float | None = None, class_size: int | None = None) -> None:
+    """Replace this process by Voilà serving the dashboard from the repository root (never returns);
+    `class_size` gives the class recipe's pool and delay (:func:`class_settings`) where `pool` or
+    `fill_delay` are not given."""
+    if class_size is not None:
+        class_pool, class_delay = class_settings(class_size)
+        pool = class_pool if pool is None else pool
+        fill_delay = class_delay if fill_delay is None else fill_delay
     cmd = voila_command(port, ip, pool, fill_delay=fill_delay)
     if not ipaddress.ip_address(ip).is_loopback:
         print(f"warning: serving on {ip}: without a token anyone who reaches this address can use the "
