@@ -173,8 +173,36 @@ def _env(cwd: Path, module: str = "") -> dict:
     return env
 
 
-def refresh_tests(work: Path) -> None:
-    """Copy the repository's tests into an existing mutmut copy (``--work``; its sources stay as they were)."""
+class StaleCopy(RuntimeError):
+    """A kept mutmut copy (``--work``) whose mutated module is not the repository's any more."""
+
+
+def refresh_tests(work: Path, module: str | None = None) -> None:
+    """Bring an existing mutmut copy (``--work``) up to the repository, except the mutated module.
+
+    The tests, ``data/``, ``conftest.py`` and every other ``bvi_lib`` file are copied from the
+    repository (mutmut copies the unmutated sources into its ``mutants/`` again on every run), so the
+    refreshed tests never run against sources older than themselves.  The mutated module must equal
+    the repository's: the finished mutants' results belong to that text; if it differs,
+    :class:`StaleCopy` says so (start fresh in another ``--work``).
+    """
+    if module is not None:
+        rel = Path("bvi_lib") / f"{PATH[module]}.py"
+        if (work / rel).read_bytes() != (ROOT / rel).read_bytes():
+            raise StaleCopy(f"{work / rel} is not the repository's {rel} any more: its mutants' results "
+                            f"belong to older code; give another --work to start {module} fresh")
+        for src in (ROOT / "bvi_lib").rglob("*"):
+            if "__pycache__" in src.parts or src.is_dir() or src.relative_to(ROOT) == rel:
+                continue
+            dst = work / src.relative_to(ROOT)
+            if not dst.exists() or dst.read_bytes() != src.read_bytes():
+                dst.parent.mkdir(parents=True, exist_ok=True)
+                shutil.copy2(src, dst)
+        for old in (work / "bvi_lib").rglob("*.py"):      # modules removed from the repository since
+            if not (ROOT / old.relative_to(work)).exists():
+                old.unlink()
+        shutil.copytree(ROOT / "data", work / "data", ignore=shutil.ignore_patterns("__pycache__"), dirs_exist_ok=True)
+        shutil.copy2(ROOT / "conftest.py", work / "conftest.py")
     shutil.copytree(ROOT / "tests", work / "tests", ignore=shutil.ignore_patterns("__pycache__"), dirs_exist_ok=True)
     with open(work / "tests" / "conftest.py", "a", encoding="utf-8") as fh:
         fh.write(FRESH_MEMOS)
@@ -192,7 +220,7 @@ def run_module(module: str, tests: list, budget: float, out: Path, keep: Path | 
             return _run_in(workspace(Path(tmp), module, tests), module, budget, out)
     work = keep / module
     if (work / "mutants").is_dir():
-        refresh_tests(work)
+        refresh_tests(work, module)
     else:
         work.mkdir(parents=True, exist_ok=True)
         workspace(work, module, tests)
