@@ -215,8 +215,36 @@ def test_fe_basis_size_limits_the_modes_and_sets_the_mesh():
     err = coarse.frequencies_hz[:2] / exact - 1
     assert np.all(err > 5e-4) and np.all(err < 2e-2), err
     np.testing.assert_allclose(bvi.modal_analysis(b, 2, "fe").frequencies_hz, exact, rtol=1e-6)
-    with pytest.raises(ValueError, match=r"^n_modes = 5 exceeds the 4 modes this basis can give; raise n_elements$"):
+    with pytest.raises(ValueError, match=r"^n_elements \(per span\) = 3 gives 4 of the n_modes = 5 modes on this "
+                       r"bridge: n_elements must be in \[4, 5000\] for n_modes = 5$"):
         bvi.modal_analysis(b, 5, "fe", n_elements=3)
+
+
+def test_a_mesh_too_coarse_for_any_mode_names_n_elements_and_its_range():
+    """One Hermite element on one span has 4 DOFs, of which the 2 support deflections are fixed: 2 free,
+    and ARPACK's eigsh finds at most free - 2 = 0 of them (scipy said only "k must be greater than 0").
+    The count of modes per segment, s (2 n_e - 1) - 1 for s spans, is checked against the DOFs of the
+    assembled mesh itself (fe.mesh_segment: free - 2); the smallest mesh the message names works, one
+    element fewer is refused."""
+    from bvi_lib.model import fe, modal
+
+    one = bvi.Bridge(spans=[18.0], EI=EI_T21, m=M_T21)
+    with pytest.raises(ValueError, match=r"^n_elements \(per span\) = 1 leaves a segment of this bridge without a "
+                       r"mode: n_elements must be in \[2, 5000\] for n_modes = 1$"):
+        bvi.modal_analysis(one, 1, "fe", n_elements=1)
+    with pytest.raises(ValueError, match=r"n_elements must be in \[6, 5000\] for n_modes = 10$"):
+        bvi.modal_analysis(one, 10, "fe", n_elements=5)
+    for b in (one, bvi.Bridge(spans=[20.0, 30.0], EI=EI_T21, m=M_T21, continuous=True),
+              bvi.Bridge(spans=[20.0, 30.0, 20.0], EI=EI_T21, m=M_T21, continuous=False)):
+        for ne in (1, 2, 5):
+            assert modal.fe_modes_per_segment(b, ne) == [fe.mesh_segment(b, s, ne).free.size - 2 for s in b.segments]
+        for n in (1, 4, 10):
+            need = modal.fe_elements_needed(b, n)
+            assert bvi.modal_analysis(b, n, "fe", n_elements=need).n_modes == n
+            if need > 1:
+                with pytest.raises(ValueError, match=rf"^n_elements \(per span\) = {need - 1} .*"
+                                   rf"n_elements must be in \[{need}, 5000\] for n_modes = {n}$"):
+                    bvi.modal_analysis(b, n, "fe", n_elements=need - 1)
 
 
 def test_ritz_basis_size_bounds():

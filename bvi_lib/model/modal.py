@@ -217,6 +217,43 @@ def _ritz_segment(bridge, seg, n_modes, n_functions) -> _SegmentModes:
     return _SegmentModes(seg.x0, seg.x1, w2, evaluate, (xq, wq))
 
 
+#: The largest FE mesh, elements per span (the bound of ``n_elements``).
+MAX_ELEMENTS_PER_SPAN = 5000
+
+
+def fe_modes_per_segment(bridge, n_elements: int) -> list:
+    """How many modes the FE basis of each segment of `bridge` can give with `n_elements` per span.
+
+    A segment of ``s`` spans meshed with ``n_e`` elements per span has ``2 (s n_e + 1)`` DOFs, of which
+    the ``s + 1`` support deflections are fixed; the sparse eigensolver (ARPACK) finds at most
+    ``free - 2`` of them (``k < n`` and the shift-invert margin of :func:`_fe_segment`):
+    ``s (2 n_e - 1) - 1`` modes.  One span with one element gives none.
+    """
+    return [(seg.supports.size - 1) * (2 * n_elements - 1) - 1 for seg in bridge.segments]
+
+
+def fe_elements_needed(bridge, n_modes: int) -> int:
+    """The fewest elements per span for which every segment of `bridge` gives a mode and all of them
+    together at least `n_modes` (:func:`fe_modes_per_segment`)."""
+    for ne in range(1, MAX_ELEMENTS_PER_SPAN + 1):
+        caps = fe_modes_per_segment(bridge, ne)
+        if min(caps) >= 1 and sum(min(n_modes, c) for c in caps) >= n_modes:
+            return ne
+    raise ValueError(f"n_modes = {n_modes} needs more than {MAX_ELEMENTS_PER_SPAN} elements per span")
+
+
+def _check_fe_mesh(bridge, n_modes, ne) -> None:
+    """ValueError naming n_elements and its valid range when the mesh is too coarse for `n_modes`."""
+    caps = fe_modes_per_segment(bridge, ne)
+    total = sum(min(n_modes, c) for c in caps)
+    if min(caps) < 1 or total < n_modes:
+        need = fe_elements_needed(bridge, n_modes)
+        why = ("leaves a segment of this bridge without a mode" if min(caps) < 1
+               else f"gives {total} of the n_modes = {n_modes} modes on this bridge")
+        raise ValueError(f"n_elements (per span) = {ne} {why}: n_elements must be in "
+                         f"[{need}, {MAX_ELEMENTS_PER_SPAN}] for n_modes = {n_modes}")
+
+
 def _fe_segment(bridge, seg, n_modes, n_el) -> _SegmentModes:
     mesh = fe.mesh_segment(bridge, seg, n_el)
     K = (mesh.K - bridge.P * mesh.KG1).tocsc()
@@ -302,6 +339,7 @@ def _modal_analysis(bridge, n_modes, method, n_functions, n_elements) -> ModalBa
     if n_functions is not None:
         raise ValueError(f"n_functions = {n_functions!r} counts Ritz admissible functions; "
                          "for method='fe' give n_elements (per span)")
-    ne = fe.DEFAULT_ELEMENTS_PER_SPAN if n_elements is None else check_int("n_elements (per span)", n_elements, 1, 5000)
+    ne = fe.DEFAULT_ELEMENTS_PER_SPAN if n_elements is None else check_int("n_elements (per span)", n_elements, 1, MAX_ELEMENTS_PER_SPAN)
+    _check_fe_mesh(bridge, n_modes, ne)
     segs = [_fe_segment(bridge, s, n_modes, ne) for s in bridge.segments]
     return ModalBasis(bridge, method, segs, n_modes, n_elements=ne)
