@@ -145,8 +145,9 @@ PATH = {
 }
 
 
-def workspace(dest: Path, module: str, tests: list) -> Path:
-    """A copy of the project in `dest` configured for mutating ``bvi_lib/<module>.py`` only."""
+def copy_project(dest: Path) -> str:
+    """Copy ``bvi_lib/``, ``tests/``, ``data/``, ``conftest.py`` into `dest` (the memos emptied before every
+    test, :data:`FRESH_MEMOS`); returns the text of a ``pyproject.toml`` for unit tests only (no nbval)."""
     for d in ("bvi_lib", "tests", "data"):
         shutil.copytree(ROOT / d, dest / d, ignore=shutil.ignore_patterns("__pycache__"))
     shutil.copy2(ROOT / "conftest.py", dest / "conftest.py")
@@ -154,7 +155,12 @@ def workspace(dest: Path, module: str, tests: list) -> Path:
         fh.write(FRESH_MEMOS)
     text = (ROOT / "pyproject.toml").read_text(encoding="utf-8")
     text = text.replace('testpaths = ["tests", "notebooks"]', 'testpaths = ["tests"]')
-    text = text.replace("--nbval-lax --nbval-current-env ", "")
+    return text.replace("--nbval-lax --nbval-current-env ", "")
+
+
+def workspace(dest: Path, module: str, tests: list) -> Path:
+    """A copy of the project in `dest` configured for mutating ``bvi_lib/<module>.py`` only."""
+    text = copy_project(dest)
     quoted = ", ".join(f'"{t}"' for t in tests)
     text += ("\n[tool.mutmut]\n"
              'source_paths = ["bvi_lib/"]\n'
