@@ -177,6 +177,25 @@ def test_settlement_messages_and_the_model_limit_itself():
         bvi.Bridge(spans=[10.0, 30.0, 30.0], EI=1e9, m=1e3, settlement={1: 0.1}, continuous=False)
 
 
+def test_the_near_buckling_warning_starts_above_the_documented_fraction():
+    """NEAR_BUCKLING is the fraction "above which a warning is given": at exactly 0.9 P_cr the bridge is
+    built silently, one ulp above it warns (the buckling load depends on EI and the spans only, so the
+    unstressed bridge gives the P_cr the check uses)."""
+    import warnings
+
+    from bvi_lib.model.bridge import NEAR_BUCKLING
+
+    EI, L = 1e9, 20.0
+    P_cr = bvi.Bridge(spans=[L], EI=EI, m=1e3).buckling_load
+    at = NEAR_BUCKLING * P_cr
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        b = bvi.Bridge(spans=[L], EI=EI, m=1e3, prestress=bvi.Prestress(P=at))
+    assert b.buckling_load == P_cr
+    with pytest.warns(UserWarning, match=r"is 90 % of the buckling load .* amplified 10x"):
+        bvi.Bridge(spans=[L], EI=EI, m=1e3, prestress=bvi.Prestress(P=np.nextafter(at, np.inf)))
+
+
 def test_type_errors_name_the_field_and_the_buckling_check_has_no_threshold():
     """Mutation testing (Bridge.__post_init__): wrong types are refused naming the field and what it
     takes; the buckling check applies to any positive P -- a 10 m span with EI = 1 N m^2 buckles at

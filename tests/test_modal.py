@@ -189,6 +189,64 @@ def test_modes_follow_the_sign_convention_on_uneven_spans(spans, method):
     assert np.all(W[np.arange(10), first] > 0)
 
 
+def test_coarse_fe_modes_follow_the_sign_convention():
+    """Five elements on one span: the sign is decided on the nodal deflections (rows 0, 2, 4, ... of the
+    DOFs), and the first lobe of each of the 3 lowest modes is upward on a fine grid of the interpolated
+    shape; W_2 is the closed form sin(2 pi x / L) up to 1 %.  Deciding on every third DOF instead (a mix of
+    deflections and rotations) flips W_2 here.  (With three elements W_3's nodes lie on its zero crossings,
+    so its sign is decided on round-off: see the mutation report.)"""
+    b = bvi.Bridge(spans=[18.0], EI=EI_T21, m=M_T21)
+    modes = bvi.modal_analysis(b, 3, "fe", n_elements=5)
+    x = np.linspace(0, 18.0, 1801)
+    W = modes.shapes(x)
+    first = np.argmax(np.abs(W) >= 0.5 * np.abs(W).max(axis=1, keepdims=True), axis=1)
+    assert np.all(W[np.arange(3), first] > 0)
+    exact = np.sqrt(2 / (M_T21 * 18.0)) * np.sin(2 * np.pi * x / 18.0)
+    assert np.abs(W[1] - exact).max() < 1e-2 * np.abs(exact).max()
+
+
+@pytest.mark.parametrize("method", ["ritz", "fe"])
+def test_modes_of_very_unequal_spans_are_each_normalised_and_signed(method):
+    """A 2 m span continuous with a 30 m span: the 16th mode lives in the short span, and with 16 Ritz
+    functions the peaks of the other 15 are about 0.36 of its peak.  Each mode on its own must still be
+    mass-normalised, int m W_i^2 dx = 1 (trapezoidal rule on a fine grid, independent of the solver's
+    quadrature), with its first lobe upward: a sign decided against the peak of the whole basis, not of
+    each mode, would zero those modes."""
+    b = bvi.Bridge(spans=[2.0, 30.0], EI=EI_T21, m=M_T21)
+    modes = bvi.modal_analysis(b, 16, method)
+    x = np.linspace(0, b.length, 64001)
+    W = modes.shapes(x)
+    np.testing.assert_allclose(b.m * np.trapezoid(W**2, x, axis=1), 1.0, rtol=1e-4)
+    first = np.argmax(np.abs(W) >= 0.5 * np.abs(W).max(axis=1, keepdims=True), axis=1)
+    assert np.all(W[np.arange(16), first] > 0)
+
+
+def test_ritz_basis_too_small_for_n_modes_names_n_functions():
+    """One span, 3 admissible functions: 3 modes at most; a 4th or 5th is refused with the remedy."""
+    b = bvi.Bridge(spans=[18.0], EI=EI_T21, m=M_T21)
+    assert bvi.modal_analysis(b, 3, "ritz", n_functions=3).n_modes == 3
+    with pytest.raises(ValueError, match=r"^n_modes = 5 exceeds the 3 modes this basis can give; raise n_functions$"):
+        bvi.modal_analysis(b, 5, "ritz", n_functions=3)
+
+
+def test_a_non_positive_eigenvalue_is_refused_and_a_very_soft_bridge_is_not():
+    """The guard of ModalBasis (unreachable through Bridge, which refuses P >= P_cr first): segments whose
+    lowest omega^2 is 0 or negative are refused by name.  A legal but very soft bridge, omega_1^2 = 1e-4
+    (rad/s)^2 = (pi / L)^4 EI / m for L = 100 m, EI = 1e6 N m^2, m = 1e4 kg/m, is analysed: the guard is
+    omega^2 <= 0, not a threshold on the frequency."""
+    from types import SimpleNamespace
+
+    b = bvi.Bridge(spans=[18.0], EI=EI_T21, m=M_T21)
+    for w2 in (0.0, -1.0):
+        seg = SimpleNamespace(omega2=np.array([w2, 4.0]))
+        with pytest.raises(ValueError, match=r"^non-positive eigenvalue: the bridge is unstable \(P beyond buckling\?\)$"):
+            bvi.ModalBasis(b, "fe", [seg], 1)
+    soft = bvi.Bridge(spans=[100.0], EI=1e6, m=1e4)
+    for method in ("ritz", "fe"):
+        np.testing.assert_allclose(bvi.modal_analysis(soft, 2, method).omega,
+                                   (np.arange(1, 3) * np.pi / 100.0) ** 2 * np.sqrt(1e6 / 1e4), rtol=1e-6)
+
+
 def test_singular_ritz_mass_matrix_is_reported_by_name(monkeypatch):
     """When the generalised eigensolver finds the Ritz mass matrix singular (LinAlgError; too many
     admissible functions), modal_analysis says so with n_functions and the remedy."""
