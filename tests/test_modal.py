@@ -313,3 +313,24 @@ def test_ritz_basis_size_bounds():
     np.testing.assert_allclose(bvi.modal_analysis(b, 1, "ritz", n_functions=1).frequencies_hz, [f1], rtol=1e-9)
     with pytest.raises(ValueError, match=r"^n_functions must be an integer in \[1, 400\], got 401$"):
         bvi.modal_analysis(b, 4, "ritz", n_functions=401)
+
+
+def test_modal_analysis_defaults_and_argument_errors_read_exactly():
+    """The thesis keeps 10 modes (the default); every refused argument is named with its valid range or
+    type, word for word; the basis frequencies are read-only (a shared, memoised object)."""
+    b = bvi.Bridge(spans=[18.0], EI=EI_T21, m=M_T21)
+    assert bvi.modal_analysis(b).n_modes == 10
+    cases = [
+        (lambda: bvi.modal_analysis("x"), TypeError, r"^bridge must be a Bridge \(bvi_lib\.Bridge\), got str 'x'$"),
+        (lambda: bvi.modal_analysis(b, 401), ValueError, r"^n_modes must be an integer in \[1, 400\], got 401$"),
+        (lambda: bvi.modal_analysis(b, 4, "x"), ValueError, r"^method must be one of 'ritz', 'fe'; got 'x'$"),
+        (lambda: bvi.modal_analysis(b, 4, "fe", n_elements=5001), ValueError,
+         r"^n_elements \(per span\) must be an integer in \[1, 5000\], got 5001$"),
+        (lambda: bvi.modal_analysis(b, 4, "fe", n_functions=3), ValueError,
+         r"^n_functions = 3 counts Ritz admissible functions; for method='fe' give n_elements \(per span\)$"),
+    ]
+    for call, exc, match in cases:
+        with pytest.raises(exc, match=match):
+            call()
+    with pytest.raises(ValueError, match="read-only"):
+        bvi.modal_analysis(b, 2).omega[0] = 1.0

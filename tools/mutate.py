@@ -67,8 +67,8 @@ CORE = {
     "vehicles": ["tests/test_vehicles.py"],
     "metrics": ["tests/test_metrics.py"],
     "identify": ["tests/test_identify.py"],
-    "likelihood": ["tests/test_identify.py"],   # split from identify: features, likelihood, Posterior
-    "pass_model": ["tests/test_identify.py"],
+    "likelihood": ["tests/test_identify.py", "tests/test_likelihood.py"],   # split from identify: features,
+    "pass_model": ["tests/test_identify.py", "tests/test_pass_model.py"],   # likelihood, Posterior
     "pass_batch": ["tests/test_identify.py"],
 }
 
