@@ -371,3 +371,26 @@ def test_prestress_posterior_settings_types_and_legacy_keywords(tmp_path):
         identify.prestress_posterior(passes, model, levels, n_sim=10)
     with pytest.raises(ValueError, match="n_sims"):
         identify.Likelihood(n_sims=2)
+
+
+def test_the_drive_by_names_identify_re_exports_are_the_studies_objects():
+    """identify keeps the old import paths of the drive-by study objects (moved to
+    bvi_lib.studies.drive_by): each name is the very object of its new module; another name is an
+    AttributeError naming it."""
+    import importlib
+
+    for name, module in identify._DRIVE_BY.items():
+        assert getattr(identify, name) is getattr(importlib.import_module(f"bvi_lib.studies.drive_by.{module}"), name)
+    with pytest.raises(AttributeError, match=r"^module 'bvi_lib.analysis.identify' has no attribute 'nope'$"):
+        identify.nope
+
+
+def test_simulate_table_is_reproducible_from_its_seed():
+    """Every simulated pass of the table is seeded from SeedSequence(seed): the same seed gives the same
+    features, another seed others."""
+    car = bvi.QuarterCar(1000.0, 4.0e4, 2.0e3)
+    model = identify.PassModel(car, 10.0, 2e-3, lambda lv: bvi.Bridge(spans=[18.0], EI=3e9, m=2e3, zeta=0.02),
+                               lambda s: bvi.RoadProfile("A", 18.0, seed=s, amplitude="iso"), n_modes=4)
+    a, b = (identify.simulate_table(model, [0.0, 100.0], 2, 5, progress=False) for _ in range(2))
+    np.testing.assert_array_equal(a, b)
+    assert not np.array_equal(a, identify.simulate_table(model, [0.0, 100.0], 2, 6, progress=False))

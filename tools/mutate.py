@@ -69,7 +69,7 @@ CORE = {
     "identify": ["tests/test_identify.py"],
     "likelihood": ["tests/test_identify.py", "tests/test_likelihood.py"],   # split from identify: features,
     "pass_model": ["tests/test_identify.py", "tests/test_pass_model.py"],   # likelihood, Posterior
-    "pass_batch": ["tests/test_identify.py"],
+    "pass_batch": ["tests/test_identify.py", "tests/test_pass_batch.py"],
 }
 
 #: Extra environment per module (none now).  newmark runs compiled: mutmut forks every mutant's test
