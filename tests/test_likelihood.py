@@ -105,3 +105,15 @@ def test_public_entry_points_name_their_arguments():
         posterior(np.zeros((1, 2)), "not a likelihood", [0.0, 50.0, 100.0])
     with pytest.raises(ValueError, match=r"^record \(a pass record\) must be a 1-D array of at least 16 samples"):
         features(np.zeros(8), 0.01)
+
+
+def test_to_arrays_holds_what_the_likelihood_is_refitted_from():
+    """The cached form of a likelihood is its simulated table: fitting again from to_arrays() gives the
+    same mean model and covariance."""
+    lik = _likelihood()
+    arrays = lik.to_arrays()
+    assert set(arrays) == {"table_levels", "samples"}
+    assert arrays["table_levels"] is lik.table_levels and arrays["samples"] is lik.samples
+    again = SyntheticLikelihood.fit(**arrays)
+    np.testing.assert_array_equal(again.coef, lik.coef)
+    np.testing.assert_array_equal(again.cov, lik.cov)
