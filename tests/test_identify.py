@@ -379,7 +379,10 @@ def test_the_drive_by_names_identify_re_exports_are_the_studies_objects():
     AttributeError naming it."""
     import importlib
 
-    for name, module in identify._DRIVE_BY.items():
+    moved = {"VehiclePrior": "tables", "PassSetup": "passes", "PassRecord": "passes", "BridgePriors": "posterior",
+             "SettlementPrior": "posterior", "drive_by_posterior": "posterior", "profile_posterior": "posterior",
+             "settlement_posterior": "posterior", "FitWarning": "posterior"}
+    for name, module in moved.items():
         assert getattr(identify, name) is getattr(importlib.import_module(f"bvi_lib.studies.drive_by.{module}"), name)
     with pytest.raises(AttributeError, match=r"^module 'bvi_lib.analysis.identify' has no attribute 'nope'$"):
         identify.nope
