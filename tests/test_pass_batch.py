@@ -45,3 +45,24 @@ def test_a_road_shorter_than_the_bridge_still_warns_through_the_pass_model():
                       n_modes=6)
     with pytest.warns(UserWarning, match=r"the road profile is 5 m long, shorter than the bridge \(18 m\)"):
         model.record(model.tables(50.0), np.random.SeedSequence(3))
+
+
+def test_the_general_path_passes_the_initial_state_on():
+    """No approach, a 40 m road on an 18 m prestressed span with camber (end moment 1 MN m; so not the
+    direct path): the record with initial="none" is simulate's with initial="none", and differs from
+    simulate's default start (the exact initial deflection)."""
+    road_of = lambda s: bvi.RoadProfile("A", 40.0, seed=s, amplitude="iso")         # noqa: E731
+    cambered = lambda level: bvi.Bridge(spans=[18.0], EI=3e9, m=2e3, zeta=0.02,      # noqa: E731
+                                        prestress=bvi.Prestress(P=1e6, Mo=1e6))
+    model = PassModel(CAR, 10.0, 2e-3, cambered, road_of, initial="none", n_modes=6)
+    tables = model.tables(50.0)
+    assert not model.batch(tables).direct
+    got = model.record(tables, np.random.SeedSequence(4))
+    road = road_of(np.random.SeedSequence(4).spawn(2)[0])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        runs = [bvi.simulate(tables.bridge, CAR, 10.0, dt=2e-3, modes=tables, road=road, **init)
+                for init in ({"initial": "none"}, {})]
+    ref, default = (r.vehicle_acceleration[r.bridge_record()] for r in runs)
+    np.testing.assert_array_equal(got, ref)
+    assert not np.allclose(got, default)
