@@ -178,13 +178,17 @@ def test_voila_pool_wakes_the_slot_a_visitor_takes_and_leaves_the_others_asleep(
 
     def factory(preheat):
         class Manager:
-            def __init__(self):
-                self._pools = {"nb": [asyncio.ensure_future(voila_pool.wait_before(3600.0, kernel(f"k{i}")))
-                                      for i in range(2)]}
+            def __init__(self):                         # Voila keeps its pools under this attribute
+                setattr(self, voila_pool.POOLS_ATTRIBUTE,
+                        {"nb": [asyncio.ensure_future(voila_pool.wait_before(3600.0, kernel(f"k{i}")))
+                                for i in range(2)]})
+
+            def pool(self, name):
+                return getattr(self, voila_pool.POOLS_ATTRIBUTE)[name]
 
             async def get_rendered_notebook(self, notebook_name):
                 """Voila's docstring."""
-                return await self._pools[notebook_name].pop(0)
+                return await self.pool(notebook_name).pop(0)
 
         if not preheat:
             del Manager.get_rendered_notebook
@@ -197,7 +201,7 @@ def test_voila_pool_wakes_the_slot_a_visitor_takes_and_leaves_the_others_asleep(
         got = await asyncio.wait_for(manager.get_rendered_notebook("nb"), 5.0)
         waited = time.monotonic() - t0
         await asyncio.sleep(0.05)
-        left = manager._pools["nb"][0]
+        left = manager.pool("nb")[0]
         asleep = not left.done() and started == ["k0"]
         left.cancel()
         with pytest.raises(asyncio.CancelledError):

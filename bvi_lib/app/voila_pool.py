@@ -26,6 +26,10 @@ import sys
 #: The event of each sleeping slot, by its task.
 _WAKE: dict = {}
 
+#: The attribute of Voilà's preheating kernel manager that holds its pools (``{notebook: [slot task, ...]}``;
+#: Voilà 0.5.13's own name).
+POOLS_ATTRIBUTE = "_pools"
+
 
 async def wait_before(delay: float, aw):
     """Voilà's ``wait_before`` (sleep `delay`, then await `aw`), ended early by :func:`wake`."""
@@ -64,7 +68,7 @@ def patched_factory(factory):
             return cls
 
         async def get_rendered_notebook(self, notebook_name, *a, **k):
-            pool = self._pools.get(notebook_name) if notebook_name is not None else None
+            pool = getattr(self, POOLS_ATTRIBUTE, {}).get(notebook_name) if notebook_name is not None else None
             if pool:
                 wake(pool[0])                         # the slot this call pops
             return await original(self, notebook_name, *a, **k)
@@ -82,6 +86,10 @@ def install() -> None:
 
     missing = [name for mod, name in ((vkm, "wait_before"), (vkm, "voila_kernel_manager_factory"),
                                       (app, "voila_kernel_manager_factory")) if not hasattr(mod, name)]
+    import inspect
+
+    if POOLS_ATTRIBUTE not in inspect.getsource(vkm.voila_kernel_manager_factory):
+        missing.append(f"the manager's {POOLS_ATTRIBUTE}")
     if missing:
         raise RuntimeError(f"this Voila ({getattr(app, '__version__', '?')}) lacks {missing}: bvi_lib.app.voila_pool "
                            f"knows Voila 0.5.13 (environment.txt); run 'python3 -m voila' instead")
