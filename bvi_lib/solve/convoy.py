@@ -10,6 +10,7 @@ bridge is ``-Ws`` at rest, upward positive).
 """
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -54,7 +55,14 @@ class Convoy:
         """The vehicles as independent blocks, the ``blocks`` argument of
         :func:`bvi_lib.solve.newmark.run_convoy`: ``(dof_lo, dof_hi)`` the DOF range of the vehicle
         of each DOF, shape (n_dof,), ``(adof_lo, adof_hi)`` that of each axle and
-        ``(axle_lo, axle_hi)`` the axles of each axle's vehicle, shape (n_axles,) (int64)."""
+        ``(axle_lo, axle_hi)`` the axles of each axle's vehicle, shape (n_axles,) (int64).
+        Computed once per convoy (a drive-by likelihood table runs one convoy 100 times per level);
+        the kernels only read them."""
+        return self.block_ranges
+
+    @functools.cached_property
+    def block_ranges(self) -> tuple:
+        """:meth:`blocks`, kept with the convoy (a frozen dataclass: its arrays never change)."""
         nv, na = self.n_dof, self.offsets.size
         ends = np.append(self.dof_offsets, nv).astype(np.int64)
         dof_lo, dof_hi = np.zeros(nv, dtype=np.int64), np.zeros(nv, dtype=np.int64)
