@@ -420,3 +420,16 @@ def test_simulate_table_is_reproducible_from_its_seed():
     a, b = (identify.simulate_table(model, [0.0, 100.0], 2, 5, progress=False) for _ in range(2))
     np.testing.assert_array_equal(a, b)
     assert not np.array_equal(a, identify.simulate_table(model, [0.0, 100.0], 2, 6, progress=False))
+
+
+def test_simulate_table_shows_its_progress_bar_only_when_asked(capsys, monkeypatch):
+    """progress=True draws the "likelihood table" bar (tqdm, on cluster.notice_stream: stderr, or stdout once
+    ipykernel is imported) even with BVI_QUIET=1; progress=False draws nothing even when not quiet; the default follows BVI_QUIET."""
+    car = bvi.QuarterCar(1000.0, 4.0e4, 2.0e3)
+    model = identify.PassModel(car, 10.0, 2e-3, lambda lv: bvi.Bridge(spans=[18.0], EI=3e9, m=2e3, zeta=0.02),
+                               lambda s: bvi.RoadProfile("A", 18.0, seed=s, amplitude="iso"), n_modes=4)
+    for quiet, progress, shown in [("1", True, True), ("0", False, False), ("1", None, False), ("0", None, True)]:
+        monkeypatch.setenv("BVI_QUIET", quiet)
+        identify.simulate_table(model, [0.0], 1, 5, progress=progress)
+        seen = capsys.readouterr()
+        assert ("likelihood table" in seen.out + seen.err) is shown, (quiet, progress, seen)

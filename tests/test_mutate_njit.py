@@ -38,7 +38,7 @@ def test_it_finds_exactly_the_functions_numba_compiles():
 
     compiled = {name for name, obj in vars(newmark).items() if hasattr(obj, "py_func")}
     found = {fn.name for fn in mutate_njit.njit_functions(NEWMARK.read_text(encoding="utf-8"))}
-    assert found == compiled and {"run_convoy", "run_iterative", "_lu_solve"} <= found
+    assert found == compiled and {"run_convoy", "run_iterative", "solve_in_place"} <= found
     assert "integrate_linear" not in found and "one_vehicle" not in found
 
 

@@ -231,6 +231,41 @@ def test_kernel_slow_convergence_is_not_called_divergence():
     assert _coupled_sdof(1.0, 1e6, max_iter=50) == (newmark.OK, 20)
 
 
+def _still_bridge(mode_value, n=50, dt=0.01, w_floor=1e-3, tol=1e-6):
+    """One bridge mode (omega^2 = 100 (rad/s)^2) whose value under the axle is `mode_value` at every
+    step, a 10 kg mass on a 1e4 N/m spring carrying a 1 N axle load, at rest at t = 0 (the load is
+    applied suddenly).  Returns (status, iterations per step, w under the axle)."""
+    phi = np.full((n, 1, 1), mode_value); dphi = np.zeros_like(phi)
+    u0 = np.zeros((n, 1)); du0 = np.zeros_like(u0)
+    outs = [np.zeros((n, 1)) for _ in range(7)]
+    iters = np.zeros(n, dtype=np.int64)
+    kv = 1e4
+    status, _ = newmark.run_iterative((np.array([100.0]), np.array([0.0])),
+                                      (np.array([[10.0]]), np.array([[0.0]]), np.array([[kv]]), np.array([[1.0]]),
+                                       np.array([kv]), np.array([0.0]), np.array([1.0])),
+                                      (phi, dphi, u0, du0), 1.0, newmark.newmark_constants(dt),
+                                      (np.zeros(2), np.zeros(2), np.zeros(2)), (tol, w_floor, 200),
+                                      tuple(outs), iters)
+    return status, iters, mode_value * outs[0][:, 0]
+
+
+@pytest.mark.parametrize("mode_value", [1e-3, -1e-3])
+def test_the_modal_state_floor_is_w_floor_over_the_largest_mode_value(mode_value):
+    """Test 3 of run_iterative, ``||dq|| <= tol max(||q||, w_floor / max ||phi||)``, on a bridge that
+    barely moves: |w| ~ 2e-8 m, far below w_floor = 1 mm.  Eq. (2.20) and the force test (scale: the
+    1 N axle load) hold at the first iteration; with |phi| = 1e-3 the floor of q is 1 m, above the
+    predictor's error ~ (omega dt)^2 |q| ~ 2e-7 m by far, so every step takes exactly one iteration.
+    The mode's sign is a convention (phi -> -phi, q -> -q): it must change neither the iterations nor
+    w.  (A floor from sum(phi) instead of sum(phi^2) is 45 times smaller for phi > 0 and undefined
+    for phi < 0: it costs extra iterations, 86 for 49 steps.)"""
+    status, iters, w = _still_bridge(mode_value)
+    assert status == newmark.OK
+    assert 0 < np.abs(w).max() < 1e-6
+    assert iters[1:].tolist() == [1] * 49
+    _, _, w_flipped = _still_bridge(-mode_value)
+    np.testing.assert_allclose(w, w_flipped, rtol=1e-12, atol=0.0)
+
+
 def test_thesis_half_car_iterations_stay_few():
     """The thesis case (settled Chapter 3 bridge, 30 m/s, dt = 1e-4 s, tol = 1 %):
     the extra tests cost almost nothing, ~1 iteration per step as with Eq. (2.20)
@@ -377,3 +412,32 @@ def test_coupled_kernel_with_more_axles_than_modes_matches_the_iterative_scheme(
     assert np.abs(default[0]).max() > 1e-6                              # the span does deflect
     for a, b in zip(default, iterative):
         np.testing.assert_allclose(a, b, rtol=0, atol=1e-7 * max(np.abs(b).max(), 1e-30))
+
+
+@pytest.mark.parametrize("A, b, x", [
+    ([[1.0, 2.0], [1.0, 3.0]], [3.0, 4.0], [1.0, 1.0]),             # multiplier exactly 1 (a pivot tie)
+    ([[2.0, 1.0], [0.0, 4.0]], [3.0, 4.0], [1.0, 1.0]),             # multiplier exactly 0 (skipped)
+    ([[0.0, 1.0], [2.0, 0.0]], [1.0, 4.0], [2.0, 1.0]),             # zero pivot: a row swap is needed
+    ([[1.0, -1.0, 0.0], [-1.0, 1.0, 1.0], [1.0, 1.0, 1.0]], [0.0, 1.0, 3.0], [1.0, 1.0, 1.0]),  # tie, then swap
+])
+def test_solve_in_place_on_systems_with_exact_ties_zeros_and_swaps(A, b, x):
+    """Gaussian elimination with partial pivoting, against solutions worked by hand (each b = A x
+    for the x given): a multiplier exactly 1 or 0, a zero pivot.  b is overwritten by x."""
+    A = np.array(A); b = np.array(b); A0, b0 = A.copy(), b.copy()
+    out = newmark.solve_in_place(A, b)
+    assert out is b
+    np.testing.assert_allclose(b, x, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(A0 @ b, b0, rtol=0, atol=1e-15)
+
+
+def test_solve_in_place_matches_numpy_on_random_systems():
+    """Against numpy.linalg.solve (LAPACK gesv, an independent implementation) on 20 seeded random
+    systems of 1 to 12 unknowns, condition numbers below 1e4."""
+    rng = np.random.default_rng(20261217)
+    for _ in range(20):
+        n = int(rng.integers(1, 13))
+        A = rng.standard_normal((n, n)) + n * np.eye(n) * rng.choice([-1.0, 1.0])
+        assert np.linalg.cond(A) < 1e4
+        b = rng.standard_normal(n)
+        expected = np.linalg.solve(A, b)
+        np.testing.assert_allclose(newmark.solve_in_place(A.copy(), b.copy()), expected, rtol=1e-10, atol=1e-12)

@@ -17,7 +17,8 @@ What it does
   temporary folder (never the repository: mutmut writes its ``mutants/`` next to the sources),
   with a ``[tool.mutmut]`` section that mutates only the chosen module and runs only its tests
   (unit tests; nbval is off there);
-- runs ``mutmut run`` with one child process (the machine is shared) for at most ``--budget``
+- runs ``mutmut run`` with one child process (the machine is shared; ``--children 2`` on an idle
+  2-core machine) for at most ``--budget``
   seconds per module, then stops it by its own process group and reads ``mutmut results``:
   mutants not run within the budget are reported as such, never as killed;
 - prints each survivor with its diff and writes them to ``<out>/<module>.survivors.txt``
@@ -214,7 +215,8 @@ def refresh_tests(work: Path, module: str | None = None) -> None:
         fh.write(FRESH_MEMOS)
 
 
-def run_module(module: str, tests: list, budget: float, out: Path, keep: Path | None = None) -> dict:
+def run_module(module: str, tests: list, budget: float, out: Path, keep: Path | None = None,
+               children: int = 1) -> dict:
     """Mutate one module for at most `budget` s; ``{status: [mutant names]}`` and the survivors' diffs.
 
     With `keep`, the copy lives in ``keep/<module>`` and is kept: a second run there resumes (finished
@@ -223,20 +225,21 @@ def run_module(module: str, tests: list, budget: float, out: Path, keep: Path | 
     """
     if keep is None:
         with tempfile.TemporaryDirectory(prefix=f"bvi-mutmut-{module}-") as tmp:
-            return _run_in(workspace(Path(tmp), module, tests), module, budget, out)
+            return _run_in(workspace(Path(tmp), module, tests), module, budget, out, children)
     work = keep / module
     if (work / "mutants").is_dir():
         refresh_tests(work, module)
     else:
         work.mkdir(parents=True, exist_ok=True)
         workspace(work, module, tests)
-    return _run_in(work, module, budget, out)
+    return _run_in(work, module, budget, out, children)
 
 
-def _run_in(work: Path, module: str, budget: float, out: Path) -> dict:
-    """``mutmut run`` in the copy `work` for at most `budget` s, then its results and survivors."""
+def _run_in(work: Path, module: str, budget: float, out: Path, children: int = 1) -> dict:
+    """``mutmut run`` in the copy `work` for at most `budget` s (`children` mutants at a time), then
+    its results and survivors."""
     log = open(out / f"{module}.run.log", "w")
-    proc = subprocess.Popen([sys.executable, "-m", "mutmut", "run", "--max-children", "1"], cwd=work,
+    proc = subprocess.Popen([sys.executable, "-m", "mutmut", "run", "--max-children", str(children)], cwd=work,
                             env=_env(work, module), stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
     t0 = time.monotonic()
     try:
@@ -298,6 +301,8 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("modules", nargs="*", help=f"modules of the physics core: {', '.join(CORE)}")
     ap.add_argument("--budget", type=float, default=300.0, help="seconds of mutmut per module (default 300)")
+    ap.add_argument("--children", type=int, default=1, help="mutants tested at a time (default 1: the machine "
+                    "is shared; at most the number of cores)")
     ap.add_argument("--tests", nargs="*", help="test files to run instead of the module's default ones")
     ap.add_argument("--out", default=None, help="folder for the logs and survivors (default: a temporary one)")
     ap.add_argument("--work", default=None, help="keep each module's mutmut copy in WORK/<module> (outside the "
@@ -315,6 +320,9 @@ def main(argv=None) -> int:
         ap.error(f"not in the physics core: {', '.join(unknown)} (choose from {', '.join(CORE)})")
     if not args.budget > 0:
         ap.error(f"--budget must be > 0 s, got {args.budget}")
+    cores = os.cpu_count() or 1
+    if not 1 <= args.children <= cores:
+        ap.error(f"--children must be an integer in [1, {cores}] (the cores of this machine), got {args.children}")
     out = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix="bvi-mutmut-"))
     out = out.resolve()
     if out == ROOT or ROOT in out.parents:
@@ -331,7 +339,7 @@ def main(argv=None) -> int:
             print(f"| {mod} | {sum(len(v) for v in r['status'].values())} | "
                   + " | ".join(str(len(r["status"].get(k, []))) for k in TABLE) + " |")
         else:
-            r = run_module(mod, args.tests or CORE[mod], args.budget, out, keep)
+            r = run_module(mod, args.tests or CORE[mod], args.budget, out, keep, args.children)
             counts = ", ".join(f"{len(v)} {k}" for k, v in sorted(r["status"].items()))
             print(f"{mod}: {counts or 'no mutants run'} in {r['seconds']:.0f} s"
                   f"{'' if r['finished'] else ' (budget reached: the rest not run)'}")

@@ -237,8 +237,19 @@ def newmark_constants(dt, beta=0.25, gamma=0.5):
 
 
 @njit(cache=True, inline="always")
-def _lu_solve(A, b):
-    """Solve A x = b in place (Gaussian elimination, partial pivoting)."""
+def solve_in_place(A, b):
+    """Solve ``A x = b`` by Gaussian elimination with partial pivoting, in place.
+
+    Parameters
+    ----------
+    A : ndarray, shape (n, n)
+        Nonsingular; overwritten by its eliminated (upper triangular) form.
+    b : ndarray, shape (n,)
+        Right-hand side; overwritten by the solution x, which is also returned.
+
+    The coupled step's small dense systems: Woodbury's capacitance matrix H (n_axles square) and,
+    with more axles than modes, the Schur complement S (n_modes square).  Rows whose multiplier is
+    exactly zero are skipped (the block structure of a convoy)."""
     n = b.size
     for c in range(n):
         p = c
@@ -473,7 +484,7 @@ def coupled_step(n, bridge, vehicle, blocks, axles, v, k, factors, state, work):
                     s += U[i, l] * B[j, l]
                 S[i, j] = s
             xb[i] = rb[i]
-        _lu_solve(S, xb)
+        solve_in_place(S, xb)
     else:                                # Woodbury
         for i in range(nb):
             p[i] = Dinv[i] * rb[i]
@@ -487,7 +498,7 @@ def coupled_step(n, bridge, vehicle, blocks, axles, v, k, factors, state, work):
                 for i in range(nb):
                     s += B[i, l] * Dinv[i] * U[i, m]
                 H[l, m] = s
-        _lu_solve(H, c)                  # c becomes y = H^-1 c, in place
+        solve_in_place(H, c)             # c becomes y = H^-1 c, in place
         for i in range(nb):
             s = 0.0
             for l in range(na):
