@@ -334,3 +334,105 @@ def test_modal_analysis_defaults_and_argument_errors_read_exactly():
             call()
     with pytest.raises(ValueError, match="read-only"):
         bvi.modal_analysis(b, 2).omega[0] = 1.0
+
+
+def _simple_span_mode(x, x0, l, n, m, derivative, last):
+    """Closed form of mode n of a simply supported span [x0, x0 + l] (mass m per m), mass-normalised and
+    signed first lobe up: ``sqrt(2 / (m l)) sin(n pi (x - x0) / l)`` (or its slope), zero off the span
+    (the span owns [x0, x0 + l), the last span also its right end)."""
+    a, k = np.sqrt(2.0 / (m * l)), n * np.pi / l
+    own = (x >= x0) & ((x < x0 + l) | last)
+    value = a * np.sin(k * (x - x0)) if derivative == 0 else a * k * np.cos(k * (x - x0))
+    return np.where(own, value, 0.0)
+
+
+def test_shapes_of_hinged_spans_match_the_sine_modes_at_the_ends_and_the_hinge():
+    """Two simply supported spans, 20 m + 30 m hinged (continuous=False): the modes are the sine modes of
+    each span (closed form, omega_n = (n pi / l)^2 sqrt(EI / m); the Ritz functions reproduce them to
+    ~1e-14).  Checked where the segment bookkeeping decides: both ends, their round-off allowance
+    (1e-9 L outside, evaluated exactly as at the end), and the hinge, which belongs to the span on its
+    right.  A tuple of derivatives gives one array per entry; with one mode only the 30 m span has a
+    mode, and the modeless first span must not hide it."""
+    m, EI, L = 2e3, 3e9, 50.0
+    b = bvi.Bridge(spans=[20.0, 30.0], EI=EI, m=m, zeta=0.02, continuous=False)
+    basis = bvi.modal_analysis(b, 3)
+    spans = [(20.0, 30.0, 1, True), (0.0, 20.0, 1, False), (20.0, 30.0, 2, True)]   # in omega order
+    np.testing.assert_allclose(basis.omega, [(n * np.pi / l) ** 2 * np.sqrt(EI / m) for _, l, n, _ in spans],
+                               rtol=1e-10)
+    lo, hi = -1e-9 * L, L * (1 + 1e-9)
+    x = np.array([lo, -1e-12, 0.0, 7.3, 20.0, 31.1, L, hi])
+    W, dW = basis.shapes(x, (0, 1))
+    for d, got in ((0, W), (1, dW)):
+        ref = np.array([_simple_span_mode(np.clip(x, 0.0, L), x0, l, n, m, d, last) for x0, l, n, last in spans])
+        np.testing.assert_allclose(got, ref, rtol=0, atol=1e-10 * np.abs(ref).max())
+        np.testing.assert_array_equal(basis.shapes(x, d), got)
+    np.testing.assert_array_equal(dW[:, 0], dW[:, 2])      # the allowance is evaluated at the end itself
+    np.testing.assert_array_equal(dW[:, -1], dW[:, -2])
+    assert dW[1, 4] == 0.0 and dW[0, 4] > 0.0              # the hinge: the 30 m span's slope, not the 20 m one's
+    one = bvi.modal_analysis(b, 1)
+    np.testing.assert_allclose(one.shapes([35.0])[:, 0], [np.sqrt(2.0 / (m * 30.0))], rtol=1e-12)
+
+
+def test_shapes_refuse_positions_beyond_the_allowance_by_name():
+    """x within [-1e-9 L, L (1 + 1e-9)] is accepted; just beyond either end is refused, naming x."""
+    b = bvi.Bridge(spans=[20.0], EI=3e9, m=2e3)
+    basis = bvi.modal_analysis(b, 2)
+    basis.shapes([-1e-9 * 20.0, 20.0 * (1 + 1e-9)])
+    for bad in (-2e-9 * 20.0, 20.0 * (1 + 2e-9), -10.0):
+        with pytest.raises(ValueError, match=r"^x "):
+            basis.shapes([bad])
+    with pytest.raises(ValueError, match=r"^derivative "):
+        basis.shapes([1.0], 3)
+
+
+def test_the_modal_memo_keeps_the_last_MODAL_MEMO_bases():
+    """modal_analysis returns the same (read-only) basis for a repeated call while it is among the last
+    MODAL_MEMO computed, and computes it again once MODAL_MEMO others came after it."""
+    from bvi_lib.model import modal
+    modal.clear_memory()
+    bridges = [bvi.Bridge(spans=[20.0 + 0.5 * i], EI=3e9, m=2e3) for i in range(modal.MODAL_MEMO + 1)]
+    first = bvi.modal_analysis(bridges[0], 2)
+    for b in bridges[1:modal.MODAL_MEMO]:
+        bvi.modal_analysis(b, 2)
+    assert bvi.modal_analysis(bridges[0], 2) is first          # MODAL_MEMO held: still kept
+    bvi.modal_analysis(bridges[modal.MODAL_MEMO], 2)          # one more: the oldest (bridges[0]) goes
+    again = bvi.modal_analysis(bridges[0], 2)
+    assert again is not first
+    np.testing.assert_array_equal(again.omega, first.omega)
+    modal.clear_memory()
+
+
+def test_a_mesh_with_too_few_modes_says_how_many_it_gives():
+    """Two continuous spans, one element each: one segment of 2 (2 - 1) - 1 = 1 mode (fe_modes_per_segment),
+    so n_modes = 2 is refused with the count, not as a segment without a mode; two elements give 5."""
+    from bvi_lib.model import modal
+    b = bvi.Bridge(spans=[20.0, 20.0], EI=3e9, m=2e3)
+    with pytest.raises(ValueError, match=r"^n_elements \(per span\) = 1 gives 1 of the n_modes = 2 modes on this "
+                       r"bridge: n_elements must be in \[2, 5000\] for n_modes = 2$"):
+        bvi.modal_analysis(b, 2, "fe", n_elements=1)
+    assert modal.fe_modes_per_segment(b, 2) == [5]
+
+
+def test_fe_elements_needed_reaches_the_largest_mesh_and_refuses_beyond_it():
+    """One span gives 2 n_e - 2 modes: n_modes = 2 (5000) - 2 needs exactly the largest mesh, 5000
+    elements; one mode more cannot be had, and the message says so."""
+    from bvi_lib.model import modal
+    one = bvi.Bridge(spans=[20.0], EI=3e9, m=2e3)
+    big = modal.MAX_ELEMENTS_PER_SPAN
+    assert modal.fe_elements_needed(one, 2 * big - 2) == big
+    assert modal.fe_elements_needed(one, 2 * big - 4) == big - 1
+    with pytest.raises(ValueError, match=rf"^n_modes = {2 * big - 1} needs more than {big} elements per span$"):
+        modal.fe_elements_needed(one, 2 * big - 1)
+
+
+def test_a_basis_with_too_few_modes_names_the_setting_of_its_method():
+    """ModalBasis itself (public) refuses n_modes above the modes its segments give and names the remedy of
+    its method: n_functions for ritz, n_elements for fe (modal_analysis refuses a too coarse fe mesh
+    earlier, with the range: test_a_mesh_too_coarse_for_any_mode_names_n_elements_and_its_range)."""
+    from types import SimpleNamespace
+
+    b = bvi.Bridge(spans=[18.0], EI=EI_T21, m=M_T21)
+    seg = SimpleNamespace(omega2=np.array([4.0]))
+    for method, remedy in (("ritz", "n_functions"), ("fe", "n_elements")):
+        with pytest.raises(ValueError, match=rf"^n_modes = 2 exceeds the 1 modes this basis can give; raise {remedy}$"):
+            bvi.ModalBasis(b, method, [seg], 2)

@@ -110,7 +110,9 @@ class ModalBasis:
         Parameters
         ----------
         x : array_like, shape (n_x,)
-            Positions in m, ``0 <= x <= L``.
+            Positions in m, ``0 <= x <= L`` (within ``1e-9 L`` of the ends: evaluated at the end).
+            At an internal hinge (``continuous=False``) x belongs to the span on its right: the
+            segments are half-open, ``[x0, x1)``, the last one closed.
         derivative : {0, 1, 2} or tuple of them
             0: ``W_i`` (m/sqrt(kg)), 1: ``W_i'``, 2: ``W_i''``; a tuple returns
             a list of arrays (one evaluation of the basis).
@@ -120,7 +122,8 @@ class ModalBasis:
         ndarray, shape (n_modes, n_x)  (or a list of them)
         """
         L = self.bridge.length
-        x = check_positions("x", x, -1e-9 * L, L * (1 + 1e-9))
+        lo, hi = -1e-9 * L, L * (1 + 1e-9)       # the ends' round-off allowance
+        x = check_positions("x", x, lo, hi)
         ders = derivative if isinstance(derivative, tuple) else (derivative,)
         for d in ders:
             check_choice("derivative", d, (0, 1, 2))
@@ -130,8 +133,8 @@ class ModalBasis:
             glob, loc = self._map[s]
             if glob.size == 0:
                 continue
-            last = s == nseg - 1
-            inside = (x >= seg.x0 - 1e-12) & ((x < seg.x1) | (last & (x <= seg.x1 + 1e-9 * L)))
+            start = lo if s == 0 else seg.x0 - 1e-12
+            inside = (x >= start) & ((x < seg.x1) | ((s == nseg - 1) & (x <= hi)))
             if np.any(inside):
                 vals = seg.evaluate(np.clip(x[inside], seg.x0, seg.x1), ders)
                 cols = np.nonzero(inside)[0]
