@@ -219,3 +219,26 @@ def test_prestress_type_errors_name_the_field_with_its_unit():
         bvi.Prestress(P=1.0, Mo="x")
     with pytest.raises(TypeError, match=r"^e \[m\] must be a real number, got str"):
         bvi.Prestress(P=1.0, e="y")
+
+
+def test_prestress_fields_are_consistent_floats_and_the_eccentricity_bound_is_inclusive():
+    """Prestress (thesis Mo = P e): given e, Mo is P e (and e is kept even when P = 0); given neither,
+    Mo = 0 and e = 0; both given must agree to 1e-9 relative or 1e-9 N m absolute; every field is a
+    Python float; |e| <= 10 m is the bound (10 m accepted, a hair beyond refused)."""
+    p = bvi.Prestress(P=np.float32(2.0e6), e=1)
+    assert (p.P, p.Mo, p.e) == (2.0e6, 2.0e6, 1.0) and all(type(v) is float for v in (p.P, p.Mo, p.e))
+    assert (bvi.Prestress(P=1e6).Mo, bvi.Prestress(P=1e6).e) == (0.0, 0.0)
+    zero = bvi.Prestress(P=0.0, e=0.3)
+    assert (zero.Mo, zero.e) == (0.0, 0.3)
+    ok = bvi.Prestress(P=1e7, Mo=1e7 * 0.5 * (1 + 1e-10), e=0.5)
+    assert ok.Mo == 5e6
+    assert bvi.Prestress(P=0.0, Mo=5e-10, e=0.3).Mo == 0.0
+    msg = r"^give either Mo or e \(Mo = P\*e\), not two inconsistent values$"
+    for P, Mo, e in ((1e7, 5e6 * (1 + 1e-6), 0.5), (1e7, 5e6 + 0.5, 0.5), (0.0, 5e-9, 0.3)):
+        with pytest.raises(ValueError, match=msg):
+            bvi.Prestress(P=P, Mo=Mo, e=e)
+    for e in (10.0, -10.0):
+        assert bvi.Prestress(P=1e6, e=e).Mo == 1e7 * np.sign(e)
+    for e in (10.000001, -10.5):
+        with pytest.raises(ValueError, match=r"^e \[m\] \(tendon eccentricity\) must satisfy \|e\| <= 10 m, got "):
+            bvi.Prestress(P=1e6, e=e)
