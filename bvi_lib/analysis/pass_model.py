@@ -59,9 +59,10 @@ class PassModel:
                                                                  positive=False))
         check_choice("response", self.response, ("body", "contact"))
         check_choice("initial", self.initial, ("exact", "modal", "none"))
-        check_int("n_modes", self.n_modes, 1, 400)
+        # the checked Python ints are kept: n_modes=np.int64(6) and 6 are one setting with one key
+        object.__setattr__(self, "n_modes", check_int("n_modes", self.n_modes, 1, 400))
         if self.n_bands is not None:
-            check_int("n_bands", self.n_bands, 1, 4096)
+            object.__setattr__(self, "n_bands", check_int("n_bands", self.n_bands, 1, 4096))
         object.__setattr__(self, "band", check_band("band", self.band, 0.5 / self.dt))
         check_callable("bridge_of", self.bridge_of, "level (%) -> Bridge")
         check_callable("road_of", self.road_of, "seed -> RoadProfile")
