@@ -4,6 +4,8 @@ Independent checks: the closed form of Yang, Lin & Yau (2004) for the contact po
 vehicle on a simply supported span; the contact acceleration recovered from the body response
 against that closed form; the posterior's mechanics against a conjugate Gaussian model (exact
 posterior known); coverage of the 95 % intervals on a small batch of synthetic truths."""
+import io
+import re
 import warnings
 
 import numpy as np
@@ -433,3 +435,315 @@ def test_simulate_table_shows_its_progress_bar_only_when_asked(capsys, monkeypat
         identify.simulate_table(model, [0.0], 1, 5, progress=progress)
         seen = capsys.readouterr()
         assert ("likelihood table" in seen.out + seen.err) is shown, (quiet, progress, seen)
+
+
+# --- mutation testing, session 6: the settings, refusals and bookkeeping of identify ---------------------------
+
+class CheapPassModel(identify.PassModel):
+    """A PassModel whose passes are cheap stand-ins (the physics is tested above): ``tables(level)`` is the
+    level, the record of a seed sequence is ``level / 100`` plus three standard normals drawn from that seed
+    (then zeros), and its features are those three numbers.  With it the bookkeeping of the likelihood table
+    (defaults, seeds, the memory and disk keys, progress) is tested in milliseconds."""
+
+    def tables(self, level):
+        return float(level)
+
+    def records(self, tables, seed_sequences):
+        out = np.zeros((len(seed_sequences), self.n_record))
+        for j, s in enumerate(seed_sequences):
+            out[j, :3] = tables / 100.0 + np.random.default_rng(s).standard_normal(3)
+        return out
+
+    def features_many(self, records):
+        return np.asarray(records)[:, :3]
+
+
+def cheap_model(bridge_of=None, **settings):
+    """A CheapPassModel on a 12 m span (251 samples a record at 12 m/s, dt 4 ms), a hypothesis that ignores
+    the level unless `bridge_of` is given, and a class-A road."""
+    bridge = bvi.Bridge(spans=[12.0], EI=8e8, m=1500.0, zeta=0.02)
+    return CheapPassModel(bvi.QuarterCar(mv=800.0, kv=3.0e4, cv=400.0), 12.0, 4e-3,
+                          bridge_of or (lambda pct: bridge), lambda s: bvi.RoadProfile("A", 40.0, seed=s, amplitude="iso"),
+                          n_bands=3, band=(0.5, 6.0))
+
+
+def cheap_passes(model, n=2, level=60.0):
+    """`n` records of `model`'s length whose features are those of `level`."""
+    return list(model.records(level, np.random.SeedSequence(99).spawn(n)))
+
+
+@pytest.fixture
+def fresh_memory():
+    """No likelihood table kept in memory before or after the test (the stand-in's key is a real model's)."""
+    identify.clear_memory()
+    yield
+    identify.clear_memory()
+
+
+def exactly(message: str) -> str:
+    """A pattern for pytest.raises/warns that matches `message` and nothing more."""
+    return "^" + re.escape(message) + "$"
+
+
+def test_likelihood_settings_are_stored_as_plain_numbers_and_default_to_15_levels():
+    """Likelihood (a frozen settings type): numpy integers and an array of levels come out as int and a tuple
+    of floats (so it hashes and compares like its fields); the default table is 0, 10, ..., 140 % (module
+    docstring, step 2), written out here."""
+    s = identify.Likelihood(n_sims=np.int64(12), table_levels=np.array([0, 35, 70, 105, 140]), seed=np.int64(3))
+    assert type(s.n_sims) is int and s.n_sims == 12
+    assert type(s.seed) is int and s.seed == 3
+    assert type(s.table_levels) is tuple and s.table_levels == (0.0, 35.0, 70.0, 105.0, 140.0)
+    assert all(type(v) is float for v in s.table_levels)
+    assert hash(s) == hash(identify.Likelihood(12, (0.0, 35.0, 70.0, 105.0, 140.0), 3))
+    default = identify.Likelihood().levels()
+    assert default.dtype == float
+    np.testing.assert_array_equal(default, [0.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0, 70.0, 80.0, 90.0, 100.0,
+                                            110.0, 120.0, 130.0, 140.0])
+    np.testing.assert_array_equal(identify.Likelihood(table_levels=[0, 10, 20, 30, 40]).levels(),
+                                  [0.0, 10.0, 20.0, 30.0, 40.0])        # exactly MU_DEGREE + 1 = 5 levels: enough
+
+
+@pytest.mark.parametrize("settings, exc, message", [
+    (dict(n_sims=100001), ValueError, "n_sims must be an integer in [8, 100000], got 100001"),
+    (dict(n_sims=7), ValueError, "n_sims must be an integer in [8, 100000], got 7"),
+    (dict(seed=-1), ValueError, "seed must be an integer >= 0, got -1"),
+    (dict(table_levels="abc"), TypeError, "table_levels must be an array of numbers, got str 'abc'"),
+])
+def test_likelihood_refuses_settings_outside_their_documented_ranges_word_for_word(settings, exc, message):
+    """Each refusal of Likelihood names the field and its valid range (the class docstring: n_sims >= 8,
+    at most 100000; seed >= 0; table_levels numbers)."""
+    with pytest.raises(exc, match=exactly(message)):
+        identify.Likelihood(**settings)
+
+
+@pytest.mark.parametrize("table_levels", [[-10.0, 0.0, 10.0, 20.0, 30.0], [0.0, 10.0, 20.0, 30.0],
+                                          [0.0, 10.0, 20.0, 30.0, 30.0, 0.0], [0.0, 10.0, np.nan, 30.0, 40.0, 50.0],
+                                          [0.0, 10.0, 20.0, 30.0, np.inf]])
+def test_table_levels_need_five_distinct_finite_non_negative_levels(table_levels):
+    """mu is a degree-4 polynomial in the level, so a table needs at least 5 distinct levels, each finite and
+    >= 0 %: a negative level, 4 distinct ones, NaN or inf is refused when the levels are asked for (the
+    Likelihood itself is built: the message names the rule and shows the levels)."""
+    s = identify.Likelihood(table_levels=table_levels)
+    message = (f"table_levels must hold at least 5 distinct finite levels >= 0 % (mu is a degree-4 polynomial), "
+               f"got {np.array(table_levels, dtype=float)}")
+    with pytest.raises(ValueError, match=exactly(message)):
+        s.levels()
+
+
+VALID_FIELDS = ("vehicle, speed, dt, bridge_of, road_of, noise_std, band, n_bands, response, n_modes, approach_length, "
+                "initial, n_sims, table_levels, seed")
+INCREASING = "levels must be an increasing 1-D grid of at least 3 finite prestress levels (%)"
+
+
+@pytest.mark.parametrize("call, exc, message", [
+    # a settings type and its fields (two of them, so the list's separator shows)
+    (lambda p, m, c, b, r, lv: identify.prestress_posterior(p, m, lv, likelihood=identify.Likelihood(), n_sims=10, seed=1),
+     TypeError, "prestress_posterior: give either likelihood= (a Likelihood) or its fields (n_sims, seed), not both"),
+    (lambda p, m, c, b, r, lv: identify.prestress_posterior(p, m, lv, speed=10.0),
+     TypeError, "prestress_posterior: give either model= (a PassModel) or its fields (speed), not both"),
+    (lambda p, m, c, b, r, lv: identify.prestress_posterior(p, model="x", levels=lv),
+     TypeError, "model must be a PassModel, got str 'x'"),
+    (lambda p, m, c, b, r, lv: identify.prestress_posterior(p, m, lv, likelihood="x"),
+     TypeError, "likelihood must be a Likelihood, got str 'x'"),
+    # the legacy form: what is missing, each model field by name with what it must be
+    (lambda p, m, c, b, r, lv: identify.prestress_posterior(p, vehicle=c, speed=12.0, dt=4e-3, levels=lv),
+     TypeError, "prestress_posterior needs model= (a PassModel) or bridge_of, road_of"),
+    (lambda p, m, c, b, r, lv: identify.prestress_posterior(p, c, 12.0, 4e-3, 5, r, lv),
+     TypeError, "bridge_of must be a callable level (%) -> Bridge, got int 5"),
+    (lambda p, m, c, b, r, lv: identify.prestress_posterior(p, c, 12.0, 4e-3, b, 5, lv),
+     TypeError, "road_of must be a callable seed -> RoadProfile, got int 5"),
+    (lambda p, m, c, b, r, lv: identify.prestress_posterior(p, c, "fast", 4e-3, b, r, lv),
+     TypeError, "speed [m/s] must be a real number > 0, got str 'fast'"),
+    (lambda p, m, c, b, r, lv: identify.prestress_posterior(p, c, 12.0, 0.0, b, r, lv),
+     ValueError, "dt [s] must be a finite number > 0, got 0.0"),
+    # positional and keyword forms mixed up
+    (lambda p, m, c, b, r, lv: identify.prestress_posterior(p, c, 12.0, 4e-3, b, r, lv, 0.0, "extra"),
+     TypeError, "prestress_posterior takes at most 7 positional settings after passes (vehicle, speed, dt, "
+                "bridge_of, road_of, levels, noise_std), got 8"),
+    (lambda p, m, c, b, r, lv: identify.prestress_posterior(p, c, 12.0, speed=12.0),
+     TypeError, "prestress_posterior got speed both by position and by keyword"),
+    (lambda p, m, c, b, r, lv: identify.prestress_posterior(p, m, [3.0, 2.0, 1.0], identify.Likelihood()),
+     TypeError, "prestress_posterior(passes, model, levels) takes 3 positional arguments, got 4"),
+    (lambda p, m, c, b, r, lv: identify.prestress_posterior(p, c, 12.0, 4e-3, b, r, lv, levels=lv),
+     TypeError, "prestress_posterior got levels twice"),
+    (lambda p, m, c, b, r, lv: identify.prestress_posterior(p, m, lv, n_sim=10, seeds=1),
+     TypeError, f"prestress_posterior got unknown keyword(s) n_sim, seeds; valid: model, levels, likelihood, "
+                f"cache_dir, progress and the fields {VALID_FIELDS}"),
+    (lambda p, m, c, b, r, lv: identify.prestress_posterior(p, m),
+     TypeError, "prestress_posterior needs levels (the prior grid, %)"),
+    # the model and the levels reach the checks whether given by position or by keyword
+    (lambda p, m, c, b, r, lv: identify.prestress_posterior(p, model=m, levels=[3.0, 2.0, 1.0]), ValueError, INCREASING),
+    (lambda p, m, c, b, r, lv: identify.prestress_posterior(p, m, levels=[3.0, 2.0, 1.0]), ValueError, INCREASING),
+    # a one-shot iterable band is taken (made a tuple once, then checked by PassModel)
+    (lambda p, m, c, b, r, lv: identify.prestress_posterior(p, c, 12.0, 4e-3, b, r, [3.0, 2.0, 1.0],
+                                                            band=(f for f in (0.5, 6.0)), n_bands=3),
+     ValueError, INCREASING),
+    # the passes
+    (lambda p, m, c, b, r, lv: identify.prestress_posterior(5, m, lv),
+     TypeError, "passes must be a list of pass records (1-D arrays, m/s^2), got int"),
+    (lambda p, m, c, b, r, lv: identify.prestress_posterior("abc", m, lv),
+     TypeError, "passes must be a list of pass records (1-D arrays, m/s^2), got str"),
+    (lambda p, m, c, b, r, lv: identify.prestress_posterior([], m, lv),
+     ValueError, "passes must hold at least one record"),
+    (lambda p, m, c, b, r, lv: identify.prestress_posterior([p[0], np.full(251, np.nan)], m, lv),
+     ValueError, "passes[1] must hold finite numbers only (found NaN or inf)"),
+])
+def test_prestress_posterior_refusals_read_exactly(call, exc, message):
+    """Every refusal of prestress_posterior's argument handling, word for word: it names the function,
+    the parameter (or both forms given) and what is valid; nothing is simulated before them."""
+    model = cheap_model()
+    with pytest.raises(exc, match=exactly(message)):
+        call(cheap_passes(model), model, model.vehicle, model.bridge_of, model.road_of, np.arange(0.0, 121.0, 10.0))
+
+
+def test_prestress_posterior_refuses_a_half_car_naming_the_quarter_car_it_needs():
+    """The legacy form checks the vehicle first, with the reason (a quarter car model)."""
+    model = cheap_model()
+    prefix = "vehicle must be a QuarterCar (drive-by identification is written for a quarter car), got HalfCar "
+    with pytest.raises(TypeError, match="^" + re.escape(prefix) + r".+$"):
+        identify.prestress_posterior(cheap_passes(model), thesis.half_car(), 12.0, 4e-3, model.bridge_of,
+                                     model.road_of, np.arange(0.0, 121.0, 10.0))
+
+
+@pytest.mark.parametrize("call, exc, message", [
+    (lambda m: identify.synthetic_likelihood("x"), TypeError, "model must be a PassModel, got str 'x'"),
+    (lambda m: identify.synthetic_likelihood(m, cache_dir=5), TypeError,
+     "cache_dir must be a folder path (str or pathlib.Path), got int 5"),
+    (lambda m: identify.synthetic_likelihood(m, progress="yes"), TypeError, "progress must be True or False, got str 'yes'"),
+])
+def test_synthetic_likelihood_refusals_read_exactly(call, exc, message):
+    """synthetic_likelihood names the argument and what it must be."""
+    with pytest.raises(exc, match=exactly(message)):
+        call(cheap_model())
+
+
+TABLE = [0.0, 30.0, 60.0, 90.0, 120.0]
+
+
+def test_synthetic_likelihood_defaults_and_seeds_are_the_documented_ones(fresh_memory):
+    """Module docstring, step 2: by default 15 levels (0, 10, ..., 140 %) x 100 passes from seed 0, and
+    simulation k at level i is seeded by child i * n_sims + k of SeedSequence(seed), rebuilt here with
+    SeedSequence.spawn (numpy's own route to the same children); the seed is recorded."""
+    lik = identify.synthetic_likelihood(cheap_model(), progress=False)
+    levels = 10.0 * np.arange(15)
+    children = np.random.SeedSequence(0).spawn(1500)
+    expected = np.array([[lv / 100.0 + np.random.default_rng(children[i * 100 + k]).standard_normal(3)
+                          for k in range(100)] for i, lv in enumerate(levels)])
+    np.testing.assert_array_equal(lik.table_levels, levels)
+    np.testing.assert_array_equal(lik.samples, expected)
+    assert (lik.settings["n_sims"], lik.settings["seed"], lik.settings["seed_root"]) == (100, 0, 0)
+
+
+def test_the_likelihood_table_is_keyed_on_every_setting(fresh_memory):
+    """A table is kept in memory under its settings: the same call returns it again, and another n_sims,
+    seed, set of table levels or model gives its own table -- also where the model's key alone cannot tell
+    the levels apart (a hypothesis that ignores the level).  The table records the model key and its own
+    settings."""
+    model = cheap_model()
+    base = identify.synthetic_likelihood(model, TABLE, 8, 3, progress=False)
+    assert identify.synthetic_likelihood(model, TABLE, 8, 3, progress=False) is base
+    assert base.settings == dict(model.key(TABLE), table_levels=TABLE, n_sims=8, seed=3, seed_root=3)
+    assert identify.synthetic_likelihood(model, TABLE, 9, 3, progress=False).samples.shape == (5, 9, 3)
+    other_seed = identify.synthetic_likelihood(model, TABLE, 8, 4, progress=False)
+    assert not np.array_equal(other_seed.samples, base.samples)
+    shifted = [10.0, 40.0, 70.0, 100.0, 130.0]
+    assert model.key(shifted) == model.key(TABLE)                     # the hypothesis ignores the level
+    np.testing.assert_array_equal(identify.synthetic_likelihood(model, shifted, 8, 3, progress=False).table_levels,
+                                  shifted)
+    import dataclasses
+    noisy = identify.synthetic_likelihood(dataclasses.replace(model, noise_std=0.01), TABLE, 8, 3, progress=False)
+    assert noisy is not base and noisy.settings["noise"] == 0.01
+
+
+def test_the_likelihood_table_is_stored_in_cache_dir(fresh_memory, tmp_path):
+    """With cache_dir the table is written there, once, as likelihood_<16 hex digits>.npz (the file name of
+    the caches already on disk), holding the simulated samples; a second process (memory cleared) gets the
+    same table from it; prestress_posterior passes its cache_dir on."""
+    model = cheap_model()
+    lik = identify.synthetic_likelihood(model, TABLE, 8, 3, cache_dir=tmp_path, progress=False)
+    files = sorted(tmp_path.iterdir())
+    assert len(files) == 1 and re.fullmatch(r"likelihood_[0-9a-f]{16}\.npz", files[0].name), files
+    with np.load(files[0]) as stored:
+        np.testing.assert_array_equal(stored["samples"], lik.samples)
+    identify.clear_memory()
+    again = identify.synthetic_likelihood(model, TABLE, 8, 3, cache_dir=str(tmp_path), progress=False)
+    np.testing.assert_array_equal(again.samples, lik.samples)
+    assert sorted(tmp_path.iterdir()) == files
+    identify.clear_memory()
+    other = tmp_path / "posterior"
+    identify.prestress_posterior(cheap_passes(model), model, np.arange(0.0, 121.0, 10.0),
+                                 likelihood=identify.Likelihood(8, TABLE, 5), cache_dir=other, progress=False)
+    assert len(list(other.glob("likelihood_*.npz"))) == 1
+
+
+def test_the_memory_keeps_the_last_memo_size_tables(fresh_memory, monkeypatch):
+    """identify keeps the last MEMO_SIZE tables (here 2): a third pushes out the oldest, which is then
+    simulated again (an equal, new table), while the newer ones are still the same objects."""
+    monkeypatch.setattr(identify, "MEMO_SIZE", 2)
+    model = cheap_model()
+    first, second = (identify.synthetic_likelihood(model, TABLE, 8, s, progress=False) for s in (0, 1))
+    assert identify.synthetic_likelihood(model, TABLE, 8, 0, progress=False) is first
+    identify.synthetic_likelihood(model, TABLE, 8, 2, progress=False)
+    assert identify.synthetic_likelihood(model, TABLE, 8, 1, progress=False) is second
+    again = identify.synthetic_likelihood(model, TABLE, 8, 0, progress=False)
+    assert again is not first
+    np.testing.assert_array_equal(again.samples, first.samples)
+
+
+def test_the_likelihood_table_bar_counts_the_passes_and_is_erased_when_done(fresh_memory, monkeypatch):
+    """The bar of simulate_table (tqdm) is written to cluster.notice_stream(), labelled "likelihood table",
+    counts n_levels x n_sims passes and is erased when the table is done (leave=False: a notebook keeps no
+    finished bars); progress=True shows it even with BVI_QUIET=1, through synthetic_likelihood and
+    prestress_posterior too; progress=False writes nothing."""
+    from bvi_lib.infra import cluster
+    stream = io.StringIO()
+    monkeypatch.setattr(cluster, "notice_stream", lambda: stream)
+    monkeypatch.setenv("BVI_QUIET", "1")
+    model = cheap_model()
+
+    def written():
+        """What the bar wrote since the last call."""
+        text = stream.getvalue()
+        stream.seek(0)
+        stream.truncate(0)
+        return text
+
+    identify.simulate_table(model, [0.0, 50.0], 3, 5, progress=True)
+    bar = r"likelihood table: +\d+%\|[ #]{10}\| \d/6 \[[^\r\n]*\]"
+    text = written()
+    assert re.fullmatch(r"\rlikelihood table:   0%\|          \| 0/6 \[00:00<\?, \?it/s\]"
+                        r"(\r" + bar + r")*\r +\r", text), repr(text)
+    for progress in (False, None):
+        identify.simulate_table(model, [0.0, 50.0], 3, 5, progress=progress)
+        assert written() == ""
+    identify.synthetic_likelihood(model, TABLE, 8, 3, progress=True)
+    assert written().startswith("\rlikelihood table:   0%|          | 0/40 ")
+    identify.prestress_posterior(cheap_passes(model), model, np.arange(0.0, 121.0, 10.0),
+                                 likelihood=identify.Likelihood(8, TABLE, 4), progress=True)
+    assert written().startswith("\rlikelihood table:   0%|          | 0/40 ")
+
+
+@pytest.mark.parametrize("levels, warns", [
+    (np.linspace(30.0, 120.0, 10), False),                                     # the table's own range
+    (np.r_[30.0 - 1e-9, np.linspace(40.0, 120.0, 9)], False),                  # the 1e-9 tolerance, at its edge
+    (np.r_[np.linspace(30.0, 110.0, 9), 120.0 + 1e-9], False),
+    (np.r_[29.5, np.linspace(30.0, 120.0, 10)], True),                         # half a percent out, one level only
+    (np.r_[np.linspace(30.0, 120.0, 10), 120.5], True),
+])
+def test_the_extrapolation_warning_starts_just_outside_the_table(fresh_memory, levels, warns):
+    """prestress_posterior warns when the prior grid reaches outside the simulated table (30-120 % here) by
+    more than 1e-9 %, at either end, even by one grid point; a grid inside, on the ends, or within the
+    tolerance is silent."""
+    model = cheap_model()
+    call = lambda: identify.prestress_posterior(cheap_passes(model), model, levels,          # noqa: E731
+                                                likelihood=identify.Likelihood(8, np.linspace(30.0, 120.0, 5), 3),
+                                                progress=False)
+    if warns:
+        message = (f"levels {levels[0]:g}-{levels[-1]:g} % extend beyond the simulated table 30-120 %: "
+                   f"mu is extrapolated there")
+        with pytest.warns(UserWarning, match=exactly(message)):
+            call()
+    else:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            call()
