@@ -250,3 +250,20 @@ def test_the_kernels_run_in_bvi_pass_threads_as_many_as_asked(monkeypatch):
     assert pass_batch.threads() == 3
     monkeypatch.setattr(pass_batch, "on_worker", lambda: True)
     assert pass_batch.threads() == 1
+
+
+@pytest.mark.parametrize("taper", [1.0, 0.0])
+def test_a_last_step_past_the_support_by_round_off_is_off_the_bridge_as_in_simulate(taper):
+    """22.4 m at 20 m/s, dt = 4 ms: the last axle position v (280 dt) is 22.4 m + 3.6e-15 m, off the bridge
+    for simulate (flat road at the bridge end's level, rate 0).  Independent path: bvi.simulate of the pass,
+    exact initial deflection (slope 4e-3 at the support), damped car, with and without the road's end taper;
+    every sample within 1e-4 of the peak (measured 2e-6; the on-bridge rate v w_0'(L) at the last step was
+    4e-2 off before PassBatch.roads zeroed it there)."""
+    L = 22.4
+    model, tables, batch, road_of = _setup(L, "exact", speed=20.0, taper=taper)
+    assert batch.direct and batch.P == 280 and 20.0 * (280 * 4e-3) > L
+    road = road_of(np.random.SeedSequence(17).spawn(2)[0])
+    got = batch.records([np.random.SeedSequence(17)])[0]
+    ref = _simulated(tables, road, "exact", speed=20.0)
+    assert got.shape == ref.shape == (281,)
+    assert np.max(np.abs(got - ref)) < 1e-4 * np.max(np.abs(ref))

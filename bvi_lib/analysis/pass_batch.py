@@ -105,13 +105,16 @@ class PassBatch:
         step = profile_step(template)
         w0 = profile_table(bridge, tables.modes, None, initial, initial_table(bridge, tables.modes, initial, step))
         xs = np.clip(x[:, 0], 0.0, L)
+        self.on = on[:, 0]                       # the last x can be L plus round-off: off the bridge there
         self.w0, self.dw0 = w0(xs)
         self.win, self.dwin = template.window(xs), template.window(xs, 1)
         self.grid = np.rint(xs * self.P / L).astype(int) % self.P            # DFT sample of each step
 
     def roads(self, roads) -> tuple:
         """Elevation ``u0`` and its time rate ``du0`` under the axle, each (n_roads, n_steps): initial
-        deflection plus the tapered roughness of each RoadProfile in `roads` (module docstring, step 1)."""
+        deflection plus the tapered roughness of each RoadProfile in `roads` (module docstring, step 1);
+        at a step whose axle is past the right support (``x_n = L`` up to round-off, e.g. 22.4 m at
+        20 m/s and dt = 4 ms) the road is flat at the bridge end's level, ``du0 = 0``, as in ``simulate``."""
         P, L = self.P, self.tables.bridge.length
         h = np.zeros((len(roads), P // 2 + 1), dtype=complex)                    # half spectra (irfft)
         dh = np.zeros_like(h)
@@ -132,6 +135,7 @@ class PassBatch:
         dr = np.fft.irfft(dh * scale, n=P, axis=1)[:, self.grid]
         u0 = self.w0 + r * self.win
         du0 = self.speed * (self.dw0 + dr * self.win + r * self.dwin)
+        du0[:, ~self.on] = 0.0                   # flat beyond the bridge, as in simulate (its road_levels)
         return u0, du0
 
     def run(self, u0, du0) -> np.ndarray:
