@@ -282,3 +282,13 @@ def test_the_initial_deflection_table_is_simulates_own():
     ref = _simulated(tables, road, "modal", speed=5.0, dt=1e-3)
     assert got.shape == ref.shape == (3581,)
     assert np.max(np.abs(got - ref)) < 3e-4 * np.max(np.abs(ref))
+
+
+def test_a_non_finite_road_level_stops_the_pass_naming_the_time_and_step():
+    """No silent NaN: a NaN in the road level at step 5 (t = 5 dt = 0.02 s) makes the coupled kernel
+    report divergence there, and PassBatch.run raises simulate's ConvergenceError with that time and step."""
+    _, _, batch, _ = _setup(18.0)
+    u0, du0 = np.zeros(181), np.zeros(181)
+    u0[5] = np.nan
+    with pytest.raises(bvi.ConvergenceError, match=r"^the simulation diverged at t = 0\.02 s \(step 5\)$"):
+        batch.run(u0, du0)
