@@ -225,15 +225,20 @@ def test_batches_of_two_speeds_on_one_bridge_keep_their_own_axle_tables():
 
 def test_the_kernels_run_in_bvi_pass_threads_as_many_as_asked(monkeypatch):
     """BVI_PASS_THREADS=2: the passes of a batch run in the pool's two threads, named bvi-pass_0 and
-    bvi-pass_1 (each pass held 20 ms so that a larger pool would show); 1: in the calling thread; inside a
-    Dask worker 1 whatever the variable says.  The records are the same bitwise."""
+    bvi-pass_1 (the first two passes meet at a barrier, so both threads are used; each pass is then held
+    20 ms, so that a larger pool would show); 1: in the calling thread; inside a Dask worker 1 whatever the
+    variable says.  The records are the same bitwise."""
     import threading
     from bvi_lib.analysis import pass_batch
     _, _, batch, _ = _setup(18.0)
-    run, names = batch.run, []
+    run, names, lock, pool = batch.run, [], threading.Lock(), {}
 
     def held(u0, du0):
-        names.append(threading.current_thread().name)
+        with lock:
+            names.append(threading.current_thread().name)
+            first_two = len(names) <= 2
+        if first_two and pool["n"] == "2":
+            pool["barrier"].wait()                      # 5 s timeout: BrokenBarrierError if run serially
         time.sleep(0.02)
         return run(u0, du0)
 
@@ -241,6 +246,7 @@ def test_the_kernels_run_in_bvi_pass_threads_as_many_as_asked(monkeypatch):
     records = {}
     for n in ("2", "1"):
         monkeypatch.setenv(pass_batch.THREADS_ENV, n)
+        pool.update(n=n, barrier=threading.Barrier(2, timeout=5.0))
         del names[:]
         records[n] = batch.records(np.random.SeedSequence(16).spawn(6))
         expected = {"bvi-pass_0", "bvi-pass_1"} if n == "2" else {threading.current_thread().name}
