@@ -1,8 +1,10 @@
 """bvi_lib.analysis.pass_batch, the general path (PassBatch.direct False: an approach road, a road that
 is not exactly the bridge's length): each pass is bvi.simulate itself with the model's settings, and of
-simulate's warnings only the coarse-dt note is silenced.  Written to kill the survivors of the mutation
-run of this module (tools/mutation-report.md); tests/test_identify.py checks the direct path against
-simulate."""
+simulate's warnings only the coarse-dt note is silenced; and the direct path (PassBatch.direct True: the
+road as an inverse DFT of its cosines, the coupled kernel called directly) against independent
+computations: the cosine sum itself, bvi.simulate pass by pass, serial vs threaded runs.  Written to kill
+the survivors of the mutation runs of this module (tools/mutation-report.md); tests/test_identify.py also
+checks the direct path against simulate."""
 import time
 import warnings
 
