@@ -137,7 +137,7 @@ class SyntheticLikelihood:
 
     @classmethod
     def fit(cls, table_levels, samples, settings=None) -> "SyntheticLikelihood":
-        levels = check_array("table_levels", table_levels, finite=False)
+        levels = check_array("table_levels", table_levels)                   # finite: lstsq fails on NaN
         Y = check_array("samples", samples, ndim=None, finite=False)
         if Y.ndim != 3:
             raise ValueError(f"samples must have shape (n_levels, n_sims, n_bands), got {Y.shape}")
