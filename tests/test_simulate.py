@@ -350,3 +350,22 @@ def test_blockwise_axle_tables_give_the_bits_of_the_whole_table(monkeypatch):
     assert not built and blocks.n_steps > 10 * 97
     for name in ("q", "qd", "qdd", "Z", "Zd", "Zdd", "contact_forces"):
         np.testing.assert_array_equal(getattr(blocks, name), getattr(whole, name))
+
+
+@pytest.mark.parametrize("spans, continuous", [([17.9], True), ([20.0, 30.0], True), ([20.0, 30.0], False)])
+def test_the_modal_initial_slope_table_is_the_slope_of_the_modes(spans, continuous):
+    """initial="modal": w_0 = sum_i (W_i . rhs / omega_i^2) W_i (Eq. 2.8 at rest), so its slope is the same sum
+    of the modes' own slopes W_i' (ModalBasis.shapes(x, 1), the derivative of the basis functions, no
+    differencing).  The table's difference quotients must match it at every node: at the bridge's ends
+    (where a central difference clipped to [0, L] once gave half the slope), at a hinge (the one-sided slope
+    of each span; a difference across the kink gave 134 % errors) and over a continuous interior support."""
+    from bvi_lib.model.bridge import G
+    from bvi_lib.solve import precompute
+    b = bvi.Bridge(spans=spans, EI=3e9, m=2e3, prestress=bvi.Prestress(P=1e6, e=0.3), continuous=continuous,
+                   gravity=True)
+    modes = bvi.modal_analysis(b, 6)
+    coef = (modes.end_moment_load(b.Mo) + modes.uniform_load(-b.m * G)) / modes.omega ** 2
+    for g, inner, w0, dw0 in precompute.initial_table(b, modes, "modal", 0.005):
+        ref = modes.shapes(inner, 1).T @ coef
+        np.testing.assert_allclose(dw0, ref, rtol=0, atol=1e-7 * np.abs(ref).max())
+        np.testing.assert_allclose(w0, modes.shapes(g).T @ coef, rtol=0, atol=1e-12 * np.abs(w0).max())

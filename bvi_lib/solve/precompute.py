@@ -114,9 +114,11 @@ def initial_table(bridge, modes, initial, step):
             w0[[0, -1]] = w_ends[s]
         else:
             w0 = initial_deflection(bridge, g, modes)
+            # central differences inside the segment, one-sided at its ends (the bridge's ends, a hinge's kink)
             h = 1e-6 * L
-            dw0 = (initial_deflection(bridge, np.clip(inner + h, 0, L), modes)
-                   - initial_deflection(bridge, np.clip(inner - h, 0, L), modes)) / (2 * h)
+            x0, x1 = next((seg.x0, seg.x1) for seg in bridge.segments if seg.x0 <= g[0] and g[-1] <= seg.x1)
+            lo, hi = np.clip(inner - h, x0, x1), np.clip(inner + h, x0, x1)
+            dw0 = (initial_deflection(bridge, hi, modes) - initial_deflection(bridge, lo, modes)) / (hi - lo)
         out.append((g, inner, w0, dw0))
     return out
 
