@@ -133,3 +133,48 @@ def test_quarter_car_and_moving_force_systems_written_out():
         assert got.shape == (1,) and np.all(got == 0.0)
     assert f.Ws.shape == (1,) and f.Ws[0] == 1e4
     assert f.body is None and f.dof_names == () and f.n_dof == 0 and f.n_axles == 1
+
+
+def test_half_car_system_written_out_from_its_equations_of_motion():
+    """Mutation testing (issue 21.6): the half car (body bounce z_c + pitch theta_c nose-down positive,
+    front/rear axle masses z_f, z_r; thesis Ch. 2, Fig. 2.2) for asymmetric parameters, every matrix
+    entry written out by hand from the energies (flat rigid road at 0):
+        V = ks1 (z_c - s1 th - z_f)^2/2 + ks2 (z_c + s2 th - z_r)^2/2 + kt1 z_f^2/2 + kt2 z_r^2/2,
+        D = the same with cs*, ct* and velocities,  T = (mc z_c'^2 + Ic th'^2 + mf z_f'^2 + mr z_r'^2)/2.
+    With mc, Ic, mf, mr = 31, 37, 41, 43; ks1, ks2, kt1, kt2 = 5, 7, 11, 13; cs1, cs2, ct1, ct2 =
+    17, 19, 23, 29; s1, s2 = 2, 3: K_zz = 5+7, K_zth = -2*5+3*7, K_thth = 4*5+9*7, K_th,zf = 2*5,
+    K_th,zr = -3*7, K_zfzf = 5+11, K_zrzr = 7+13 (C alike).  The quadratic forms q^T K q = 2 V(q),
+    q^T C q = 2 D(q) are also checked for random q (they fix a symmetric matrix completely).  The
+    tires touch the road at z_f (offset 0) and z_r (offset s1+s2 = 5), static loads
+    (mf + mc s2/5) g, (mr + mc s1/5) g (Eq. 2.19), body DOF 0, DOFs named (z_c, theta_c, z_f, z_r)."""
+    from bvi_lib.model.bridge import G
+
+    p = dict(mc=31.0, Ic=37.0, mf=41.0, mr=43.0, ks1=5.0, ks2=7.0, kt1=11.0, kt2=13.0,
+             cs1=17.0, cs2=19.0, ct1=23.0, ct2=29.0, s1=2.0, s2=3.0)
+    s = bvi.HalfCar(**p).system()
+    K = np.array([[12.0, 11.0, -5.0, -7.0],
+                  [11.0, 83.0, 10.0, -21.0],
+                  [-5.0, 10.0, 16.0, 0.0],
+                  [-7.0, -21.0, 0.0, 20.0]])
+    C = np.array([[36.0, 23.0, -17.0, -19.0],
+                  [23.0, 239.0, 34.0, -57.0],
+                  [-17.0, 34.0, 40.0, 0.0],
+                  [-19.0, -57.0, 0.0, 48.0]])
+    np.testing.assert_array_equal(s.K, K)
+    np.testing.assert_array_equal(s.C, C)
+    np.testing.assert_array_equal(s.M, np.diag([31.0, 37.0, 41.0, 43.0]))
+
+    def energy(q, k1, k2, t1, t2):
+        zc, th, zf, zr = q
+        return 0.5 * (k1 * (zc - 2 * th - zf) ** 2 + k2 * (zc + 3 * th - zr) ** 2 + t1 * zf**2 + t2 * zr**2)
+
+    for q in np.random.default_rng(21).normal(size=(5, 4)):
+        assert q @ s.K @ q == pytest.approx(2 * energy(q, 5, 7, 11, 13), rel=1e-12)
+        assert q @ s.C @ q == pytest.approx(2 * energy(q, 17, 19, 23, 29), rel=1e-12)
+    np.testing.assert_array_equal(s.a, [[0, 0, 1, 0], [0, 0, 0, 1]])
+    np.testing.assert_array_equal(s.offsets, [0.0, 5.0])
+    np.testing.assert_array_equal(s.kc, [11.0, 13.0])
+    np.testing.assert_array_equal(s.cc, [23.0, 29.0])
+    np.testing.assert_allclose(s.Ws, [(41 + 31 * 3 / 5) * G, (43 + 31 * 2 / 5) * G], rtol=1e-15)
+    assert s.body == 0 and s.dof_names == ("z_c", "theta_c", "z_f", "z_r")
+    assert s.n_dof == 4 and s.n_axles == 2 and s.length == 5.0
