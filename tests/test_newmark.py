@@ -51,6 +51,16 @@ def test_undamped_matches_exact_discrete_newmark(scheme):
 
 
 @pytest.mark.parametrize("scheme", ["coupled", "iterative"])
+def test_a_one_dof_vehicle_steps_as_the_exact_discrete_newmark(scheme):
+    """The quick tier's check of the vehicle's own step in both kernels (the slow test above runs 2000
+    steps): a one-DOF vehicle decoupled from the bridge (phi = 0), 200 steps, against newmark_sdof_free,
+    the closed form of the average-acceleration recurrence (reference.py)."""
+    wb, m, k, dt, n = 2 * np.pi * 3.0, 300.0, 7.85e5, 2e-3, 200
+    _, zv = _run(scheme, wb, 0.0, m, k, 0.0, dt, n)
+    np.testing.assert_allclose(zv, newmark_sdof_free(np.sqrt(k / m), dt, n, 0.02), atol=1e-12)
+
+
+@pytest.mark.parametrize("scheme", ["coupled", "iterative"])
 def test_damped_converges_to_exact_at_second_order(scheme):
     """x = e^{-z w t}(cos wd t + z w/wd sin wd t): error falls 4x per halving of dt."""
     wb, zb = 2 * np.pi * 3.0, 0.05
