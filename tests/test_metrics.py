@@ -251,3 +251,215 @@ def test_peak_statistics_mode_and_messages():
                            (lambda: mt.peak_statistics(f, S[0]), ValueError, r"^S must be 2-dimensional")]:
         with pytest.raises(exc, match=msg):
             call()
+
+
+def test_amplitude_spectrum_of_cosines_on_the_lines_and_at_nyquist_closed_form():
+    """Mutation testing (issue 21.6), closed forms of the one-sided normalisation: for N = 8,
+    a = 0.5 + 0.3 cos(2 pi n/8) + 0.2 (-1)^n has lines 0.5 (DC), 0.3 (bin 1) and 0.2 (the
+    Nyquist bin 4, whose FFT value is N c, not N c / 2, so it is halved like DC); for odd N = 9
+    the last bin k = 4 is an ordinary line: 0.3 cos(2 pi 4 n/9) shows 0.3.  A sine off the lines
+    (2.5 periods in N = 10) leaks: its line at 2 and 3 cycles is |X_k| 2/N of the closed-form
+    DTFT of a sampled sine.  N = 2 is the shortest record: [1, 3] = 2 - cos(pi n) -> [2, 1];
+    N = 1 is refused, naming a."""
+    import bvi_lib.solve.metrics as mt
+
+    n = np.arange(8)
+    f, A = mt.amplitude_spectrum(0.5 + 0.3 * np.cos(2 * np.pi * n / 8) + 0.2 * (-1.0) ** n, 0.25)
+    np.testing.assert_allclose(f, [0.0, 0.5, 1.0, 1.5, 2.0], rtol=1e-15)
+    np.testing.assert_allclose(A, [0.5, 0.3, 0.0, 0.0, 0.2], atol=1e-15)
+    n = np.arange(9)
+    f, A = mt.amplitude_spectrum(0.3 * np.cos(2 * np.pi * 4 * n / 9), 1.0)
+    np.testing.assert_allclose(f, np.arange(5) / 9, rtol=1e-15)
+    np.testing.assert_allclose(A, [0.0, 0.0, 0.0, 0.0, 0.3], atol=1e-15)
+    # off a line: a_n = sin(w n), w = 2 pi 2.5/10; X_k = sum_n sin(w n) e^{-i 2 pi k n / N} (DTFT, by hand)
+    N, nu = 10, 2.5
+    n = np.arange(N)
+    a = np.sin(2 * np.pi * nu * n / N)
+    f, A = mt.amplitude_spectrum(a, 1.0)
+    for k in (2, 3):
+        z = lambda w: (1 - np.exp(1j * w * N)) / (1 - np.exp(1j * w))          # sum_n e^{i w n}
+        wp, wm = 2 * np.pi * (nu - k) / N, 2 * np.pi * (-nu - k) / N
+        X = (z(wp) - z(wm)) / 2j
+        assert A[k] == pytest.approx(2 * abs(X) / N, rel=1e-12)
+    f, A = mt.amplitude_spectrum([1.0, 3.0], 0.5)
+    np.testing.assert_allclose(f, [0.0, 1.0])
+    np.testing.assert_allclose(A, [2.0, 1.0], rtol=1e-15)
+    with pytest.raises(ValueError, match=r"^a must hold at least 2 samples, got 1$"):
+        mt.amplitude_spectrum([1.0], 1e-3)
+
+
+def test_amplitude_spectrum_and_rms_refusals_read_exactly():
+    """Mutation testing (issue 21.6): each refusal names its parameter and range in full."""
+    import bvi_lib.solve.metrics as mt
+
+    for call, exc, msg in [
+            (lambda: mt.amplitude_spectrum("abc", 1e-3), TypeError, r"^a must be an array of numbers, got str 'abc'$"),
+            (lambda: mt.amplitude_spectrum([1.0, 2.0], -1.0), ValueError,
+             r"^dt \[s\] must be a finite number > 0, got -1\.0$"),
+            (lambda: mt.amplitude_spectrum([1.0, 2.0], 1e-3, convention="matlab"), ValueError,
+             r"^convention must be one of 'physical', 'thesis'; got 'matlab'$"),
+            (lambda: mt.rms("abc"), TypeError, r"^a must be an array of numbers, got str 'abc'$"),
+            (lambda: mt.rms([]), ValueError, r"^a: empty record$")]:
+        with pytest.raises(exc, match=msg):
+            call()
+
+
+def test_rms_of_known_records():
+    """RMS closed forms (Eq. 3.24): a constant c -> |c|; a square wave +-2 -> 2; the samples
+    3, 4 -> sqrt((9 + 16)/2); a cosine of amplitude 3 over whole periods -> 3/sqrt(2)."""
+    assert bvi.rms([-1.5] * 7) == pytest.approx(1.5, rel=1e-15)
+    assert bvi.rms([2.0, -2.0] * 5) == pytest.approx(2.0, rel=1e-15)
+    assert bvi.rms([3.0, 4.0]) == pytest.approx(np.sqrt(12.5), rel=1e-15)
+    assert bvi.rms(3.0 * np.cos(2 * np.pi * np.arange(64) / 16)) == pytest.approx(3 / np.sqrt(2), rel=1e-13)
+
+
+def test_spectral_peak_bands_and_refusals_written_out():
+    """Mutation testing (issue 21.6): spectral_peak searches fmin < f <= fmax (open below,
+    closed above) and does not interpolate: against 0.3 sin(2 pi 5 t) + 0.5 sin(2 pi 12 t) on
+    whole periods (1 s at 1 ms), the band (0, 8] gives (5 Hz, 0.3) and (8, inf) gives
+    (12 Hz, 0.5); a 5.5 Hz sine (between lines 5 and 6) peaks on a line, not at 5.5.  On made-up
+    lines: DC is excluded by default, fmax is included, fmin is not, a band below 1 Hz is legal;
+    refusals name the parameter and range."""
+    import bvi_lib.solve.metrics as mt
+
+    dt = 1e-3
+    t = dt * np.arange(1000)
+    f, A = mt.amplitude_spectrum(0.3 * np.sin(2 * np.pi * 5 * t) + 0.5 * np.sin(2 * np.pi * 12 * t), dt)
+    fp, Ap = mt.spectral_peak(f, A, fmax=8.0)
+    assert fp == pytest.approx(5.0) and Ap == pytest.approx(0.3, rel=1e-9)
+    fp, Ap = mt.spectral_peak(f, A, fmin=8.0)
+    assert fp == pytest.approx(12.0) and Ap == pytest.approx(0.5, rel=1e-9)
+    fp, _ = mt.spectral_peak(*mt.amplitude_spectrum(np.sin(2 * np.pi * 5.5 * t), dt))
+    assert fp in (5.0, 6.0)
+    lines, amp = [0.0, 0.25, 0.5, 1.0, 2.0], [9.0, 1.0, 2.0, 3.0, 7.0]
+    assert mt.spectral_peak(lines, amp) == (2.0, 7.0)                    # DC (9) excluded
+    assert mt.spectral_peak(lines, amp, fmax=1.0) == (1.0, 3.0)          # fmax included, 2 Hz out
+    assert mt.spectral_peak(lines, amp, fmax=0.5) == (0.5, 2.0)          # below 1 Hz is legal
+    assert mt.spectral_peak(lines, amp, fmin=0.5, fmax=1.0) == (1.0, 3.0)
+    assert mt.spectral_peak(lines, [9.0, 1.0, 8.0, 3.0, 7.0], fmin=0.5) == (2.0, 7.0)   # fmin excluded
+    for call, exc, msg in [
+            (lambda: mt.spectral_peak([1.0], "abc"), TypeError, r"^A must be an array of numbers, got str 'abc'$"),
+            (lambda: mt.spectral_peak([1.0, 2.0], [1.0]), ValueError,
+             r"^f and A must have the same length, got 2 and 1$"),
+            (lambda: mt.spectral_peak(lines, amp, fmin=-1.0), ValueError,
+             r"^fmin \[Hz\] must be a finite number >= 0, got -1\.0$"),
+            (lambda: mt.spectral_peak(lines, amp, fmax=-1.0), ValueError,
+             r"^fmax \[Hz\] must be a finite number >= 0, got -1\.0$"),
+            (lambda: mt.spectral_peak(lines, amp, fmax="2"), TypeError,
+             r"^fmax \[Hz\] must be a real number >= 0, got str '2'$"),
+            (lambda: mt.spectral_peak(lines, amp, fmin=1.0, fmax=1.0), ValueError,
+             r"^fmax must be > fmin, got fmin = 1, fmax = 1 Hz$"),
+            (lambda: mt.spectral_peak(lines, amp, fmin=5.0), ValueError, r"^no spectral line in \(5\.0, inf\] Hz$")]:
+        with pytest.raises(exc, match=msg):
+            call()
+
+
+def test_thesis_fft_length_rule_written_out():
+    """Mutation testing (issue 21.6): the rule in thesis_fft_length's docstring, by hand:
+    N = round((n - 1) dt / reference_dt) + 1 samples at the thesis's step, NFFT = the smallest
+    power of two >= N (Matlab's 2^nextpow2(N)); n = 2 is the shortest record; a power of two is
+    its own NFFT; dt equal to reference_dt up to a relative 1e-9 (round-off) is accepted;
+    refusals name n, dt and reference_dt with their ranges."""
+    import bvi_lib.solve.metrics as mt
+
+    for (n, dt), want in [((2, 1e-4), (2, 2)), ((3, 1e-4), (3, 4)), ((5, 1e-4), (5, 8)),
+                          ((4096, 1e-4), (4096, 4096)), ((4097, 1e-4), (4097, 8192)),
+                          ((6001, 1e-3), (60001, 65536)), ((np.int64(9), 2e-4), (17, 32))]:
+        assert mt.thesis_fft_length(n, dt) == want
+    assert mt.thesis_fft_length(10, 2e-4, reference_dt=2e-4) == (10, 16)
+    assert mt.thesis_fft_length(10, 1e-4 * (1 - 1e-9)) == (10, 16)
+    for call, msg in [(lambda: mt.thesis_fft_length(2.5, 1e-4), r"^n \(samples\) must be an int >= 2, got 2\.5$"),
+                      (lambda: mt.thesis_fft_length(True, 1e-4), r"^n \(samples\) must be an int >= 2, got True$"),
+                      (lambda: mt.thesis_fft_length(10, -1.0), r"^dt \[s\] must be a finite number > 0, got -1\.0$"),
+                      (lambda: mt.thesis_fft_length(10, 1e-4, -1.0),
+                       r"^reference_dt \[s\] must be a finite number > 0, got -1\.0$"),
+                      (lambda: mt.thesis_fft_length(10, 5e-5),
+                       r"^dt must be >= reference_dt = 0\.0001 s \(the thesis's step\), got 5e-05 s$")]:
+        with pytest.raises(ValueError, match=msg):
+            call()
+
+
+def test_thesis_spectrum_at_twice_the_step_and_its_own_reference_step():
+    """Mutation testing (issue 21.6): 9 samples at dt = 2e-4 s are N_ref = 17 samples at the
+    thesis's step, NFFT = 32: true lines k / (32 x 1e-4 s) = k x 312.5 Hz strictly below this
+    record's Nyquist 2500 Hz, i.e. k = 0..7 (k = 8 would sit ON the Nyquist), labelled
+    k / (17 x 1e-4 s); every amplitude (the last one too, not halved) is 2|X(f)|/n of the direct
+    DTFT sum X(f) = sum_n a_n exp(-2 pi i f n dt), DC halved.  With reference_dt = 2e-4 s the
+    same record is its own reference: the zero-padded FFT of 9 -> 16 samples labelled k/(9 dt)."""
+    import bvi_lib.solve.metrics as mt
+
+    rng = np.random.default_rng(28)
+    a = rng.normal(size=9)
+    dt = 2e-4
+    f, A = mt.amplitude_spectrum(a, dt, convention="thesis")
+    np.testing.assert_allclose(f, np.arange(8) / (17 * 1e-4), rtol=1e-14)
+    f_true = np.arange(8) / (32 * 1e-4)
+    X = np.exp(-2j * np.pi * np.outer(f_true, np.arange(9) * dt)) @ a
+    A_direct = 2 * np.abs(X) / 9
+    A_direct[0] /= 2
+    np.testing.assert_allclose(A, A_direct, rtol=1e-9, atol=1e-12)
+    f, A = mt.amplitude_spectrum(a, dt, convention="thesis", reference_dt=dt)
+    Y = np.fft.fft(np.concatenate([a, np.zeros(7)]))[:9]
+    A_hand = 2 * np.abs(Y) / 9
+    A_hand[0] /= 2
+    A_hand[-1] /= 2
+    np.testing.assert_allclose(f, np.arange(9) / (9 * dt), rtol=1e-14)
+    np.testing.assert_allclose(A, A_hand, rtol=1e-12, atol=1e-15)
+
+
+def test_detectability_formula_on_exact_batched_spectra():
+    """Mutation testing (issue 21.6): D = |mu_hi - mu_lo| / sigma, sigma^2 = the mean over the two
+    levels of the mean squared Euclidean scatter of single spectra.  Two seeds per level at
+    c_j +- s per frequency line j (n_f = 3): scatter norm^2 = n_f s^2 exactly, the means differ by
+    d on every line, so D = d sqrt(n_f) / sqrt(n_f (s_lo^2 + s_hi^2) / 2) = d / sqrt((s_lo^2 + s_hi^2)/2).
+    Batched over a leading axis of two cases (d, s_lo, s_hi) = (1.5, 0.5, 0.5) -> 3 and
+    (2, 1, sqrt 7) -> 1: each case on its own, shape (2,).  A complex S (raw FFT values) is
+    refused, not silently cast to its real part."""
+    import bvi_lib.solve.metrics as mt
+
+    c = np.array([1.0, -2.0, 0.5])
+
+    def case(d, s_lo, s_hi):
+        lo = np.stack([c - s_lo, c + s_lo])
+        hi = np.stack([c + d - s_hi, c + d + s_hi])
+        return np.stack([lo, hi])                                   # (n_levels, n_seeds, n_f)
+
+    S = np.stack([case(1.5, 0.5, 0.5), case(2.0, 1.0, np.sqrt(7.0))])
+    D = mt.detectability(S)
+    assert D.shape == (2,)
+    np.testing.assert_allclose(D, [3.0, 1.0], rtol=1e-12)
+    assert mt.detectability(S[1]) == pytest.approx(1.0, rel=1e-12)
+    assert mt.detectability(S[0].tolist()) == pytest.approx(3.0, rel=1e-12)
+    with pytest.raises(TypeError, match=r"^S must hold real numbers, got complex values$"):
+        mt.detectability(S + 0j)
+
+
+def test_traversed_spectrum_refuses_a_complex_profile():
+    """A profile returning complex values is refused by name (it was cast to its real part
+    with only a ComplexWarning)."""
+    import bvi_lib.solve.metrics as mt
+
+    with pytest.raises(TypeError, match=r"^profile\(x\) must hold real numbers, got complex values$"):
+        mt.traversed_spectrum(lambda x: np.exp(1j * x), 10.0, 10.0)
+    with pytest.raises(TypeError, match=r"^profile\(x\) must be an array of numbers"):
+        mt.traversed_spectrum(lambda x: "flat", 10.0, 10.0)
+
+
+def test_peak_statistics_within_bin_is_inclusive_at_the_edge():
+    """within_bin counts |f_peak - f| <= 1.01 df: peaks on 1 Hz lines (df = 1) at 1 Hz, queried at
+    -0.01 Hz (|1 - (-0.01)| = 1.01 exactly in floating point) -> inside; at -0.02 -> outside."""
+    import bvi_lib.solve.metrics as mt
+
+    st = mt.peak_statistics(np.array([0.0, 1.0, 2.0]), np.array([[0.0, 5.0, 1.0], [0.0, 4.0, 2.0]]))
+    assert abs(1.0 - (-0.01)) == st.df * 1.01
+    assert st.within_bin(-0.01) == 1.0 and st.within_bin(-0.02) == 0.0
+
+
+def test_static_response_defaults_to_the_modal_static_displacement():
+    """metrics.static_response's default is static="modal": the same array as the result's
+    static_displacement(x, "modal") (a moving force, few modes, coarse step: fast)."""
+    import bvi_lib.solve.metrics as mt
+
+    bridge = thesis.table_2_1_bridge(2)
+    res = bvi.simulate(bridge, bvi.MovingForce(1e5), speed=30.0, dt=2e-3, n_modes=3, method="fe")
+    np.testing.assert_array_equal(mt.static_response(res, [9.0, 27.0]), res.static_displacement([9.0, 27.0], "modal"))

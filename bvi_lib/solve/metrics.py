@@ -208,7 +208,7 @@ def traversed_spectrum(profile, speed: float, length: float, dt: float = 1e-3):
     speed, length, dt = (check_number(n, v) for n, v in
                          (("speed", speed), ("length", length), ("dt", dt)))
     t = np.arange(0.0, length / speed, dt)
-    return amplitude_spectrum(np.asarray(profile(speed * t), dtype=float), dt)
+    return amplitude_spectrum(check_array("profile(x)", profile(speed * t)), dt)
 
 
 def spectral_peak(f, A, fmin: float = 0.0, fmax: float = np.inf):
@@ -295,7 +295,7 @@ def detectability(S: np.ndarray, lo: int = 0, hi: int = -1) -> np.ndarray:
     -------
     ndarray, shape (...)
     """
-    S = np.asarray(S, dtype=float)
+    S = check_array("S", S, ndim=None)
     a, b = S[..., lo, :, :], S[..., hi, :, :]
     mu_a, mu_b = a.mean(axis=-2), b.mean(axis=-2)
     sep = np.linalg.norm(mu_b - mu_a, axis=-1)
