@@ -290,6 +290,7 @@ def detectability(S: np.ndarray, lo: int = 0, hi: int = -1) -> np.ndarray:
     Parameters
     ----------
     S : ndarray, shape (..., n_levels, n_seeds, n_f)
+        Real, finite amplitudes (complex FFT values are refused: take ``abs`` first).
 
     Returns
     -------
