@@ -356,9 +356,9 @@ def test_shapes_of_hinged_spans_match_the_sine_modes_at_the_ends_and_the_hinge()
     m, EI, L = 2e3, 3e9, 50.0
     b = bvi.Bridge(spans=[20.0, 30.0], EI=EI, m=m, zeta=0.02, continuous=False)
     basis = bvi.modal_analysis(b, 3)
-    spans = [(20.0, 30.0, 1, True), (0.0, 20.0, 1, False), (20.0, 30.0, 2, True)]   # in omega order
-    np.testing.assert_allclose(basis.omega, [(n * np.pi / l) ** 2 * np.sqrt(EI / m) for _, l, n, _ in spans],
-                               rtol=1e-10)
+    exact = _sine_modes([20.0, 30.0], 3, EI, m)               # (omega, x0, l, n) in omega order
+    np.testing.assert_allclose(basis.omega, [e[0] for e in exact], rtol=1e-10)
+    spans = [(x0, l, n, x0 + l == L) for _, x0, l, n in exact]
     lo, hi = -1e-9 * L, L * (1 + 1e-9)
     x = np.array([lo, -1e-12, 0.0, 7.3, 20.0, 31.1, L, hi])
     W, dW = basis.shapes(x, (0, 1))

@@ -280,9 +280,9 @@ def test_a_last_step_past_the_support_by_round_off_is_off_the_bridge_as_in_simul
 def test_the_initial_deflection_table_is_simulates_own():
     """17.9 m at 5 m/s, dt = 1 ms (an axle sample every 5 mm, between the nodes of a 1 cm table), the
     thesis's modal initial deflection, damped car.  Independent path: bvi.simulate of the pass, whose w_0
-    table has the road's grid step (5 mm); records within 3e-4 of the peak (measured 4e-5).  A w_0 table
-    on the 1 cm grid is 2e-3 off: near the supports the modal slope table is a one-sided difference (half
-    the slope at the support node, see precompute.initial_table), so the grid step shows."""
+    table has the road's grid step (5 mm); records within 3e-4 of the peak (measured 4e-5; the rest is
+    simulate's Hermite table of the road).  Before the modal slope at the supports was fixed
+    (precompute.initial_table), a w_0 table on a 1 cm grid was 2e-3 off."""
     model, tables, batch, road_of = _setup(17.9, "modal", speed=5.0, dt=1e-3)
     assert batch.direct and batch.P == 3580
     road = road_of(np.random.SeedSequence(18).spawn(2)[0])
